@@ -10,7 +10,14 @@ from pathlib import Path
 
 import mujoco
 
-from handover.assets.robots import HAND_ENTRY, HAND_MODEL, HAND_PREFIX, PALM_BODY, RobotSpec
+from handover.assets.robots import (
+    HAND_ENTRY,
+    HAND_MODEL,
+    HAND_PREFIX,
+    MAX_HULL_VERTICES,
+    PALM_BODY,
+    RobotSpec,
+)
 
 
 def menagerie_xml(model: str, entry: str) -> Path:
@@ -34,8 +41,9 @@ def _load_with_absolute_meshes(xml: Path) -> mujoco.MjSpec:
 def compose_robot(robot: RobotSpec) -> mujoco.MjSpec:
     """Return the arm with the left Allegro hand mounted on its flange, gravity compensated.
 
-    Keyframes are dropped (home poses live in ``conf/``), the hand's free joint is removed and
-    every body gets ``gravcomp = 1`` because the paper disables gravity on both robots.
+    Keyframes are dropped (home poses live in ``conf/``), the hand's free joint is removed,
+    every body gets ``gravcomp = 1`` because the paper disables gravity on both robots, and every
+    mesh collides as a convex hull of at most :data:`MAX_HULL_VERTICES` vertices.
     """
     arm = _load_with_absolute_meshes(menagerie_xml(robot.arm_model, robot.arm_entry))
     hand = _load_with_absolute_meshes(menagerie_xml(HAND_MODEL, HAND_ENTRY))
@@ -52,6 +60,8 @@ def compose_robot(robot: RobotSpec) -> mujoco.MjSpec:
     arm.modelname = robot.name
     for body in arm.bodies:
         body.gravcomp = 1.0
+    for mesh in arm.meshes:  # one collision hull budget for MuJoCo, Newton's importers and the USD
+        mesh.maxhullvert = MAX_HULL_VERTICES
     return arm
 
 

@@ -84,3 +84,8 @@ RECEIVER = RobotSpec(
 )
 
 ROBOTS = {robot.name: robot for robot in (GIVER, RECEIVER)}
+
+MAX_HULL_VERTICES = 64
+"""Vertex budget of the collision hulls of mesh colliders (the Gen3 links): Newton's default
+(``newton.Mesh.MAX_HULL_VERTICES``, also PhysX's). MuJoCo's own hull at this budget keeps 96-99 %
+of the full hull's volume on the Gen3; an unlimited hull has 300-1000 vertices per link."""

@@ -1,0 +1,134 @@
+"""Typed settings of the simulation layer, mirrored by ``conf/sim/*.yaml`` and ``conf/object/*.yaml``.
+
+Hydra composes the YAML; :func:`from_dict` turns one node into these dataclasses and rejects unknown
+keys, so a typo in an override fails before any simulation starts.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+
+
+@dataclass(kw_only=True)
+class SolverConfig:
+    """MuJoCo-Warp solver options (see ``newton.solvers.SolverMuJoCo``)."""
+
+    solver: str = "newton"
+    integrator: str = "implicitfast"
+    cone: str = "elliptic"
+    impratio: float = 10.0
+    iterations: int = 20
+    ls_iterations: int = 10
+    njmax: int = 300
+    """Constraint rows per world; must fit the busiest world or constraints are dropped."""
+    nconmax: int = 100
+    """Contact points per world; an overflow is counted per world in ``HandoverScene.overflow_count``."""
+
+
+@dataclass(kw_only=True)
+class DriveConfig:
+    """Joint-space PD drive of one group of joints (MuJoCo-Warp units: N·m/rad, N·m·s/rad, N·m)."""
+
+    stiffness: float
+    damping: float
+    effort: float
+    armature: float | None = None
+    """Overrides the asset's armature [kg·m²] when set."""
+
+
+@dataclass(kw_only=True)
+class SimConfig:
+    """Device, world count, timing and solver of the vectorised scene."""
+
+    device: str = "cpu"
+    """Warp device: ``cpu``, ``cuda`` or ``cuda:N``."""
+    num_envs: int = 4
+    """Number of worlds."""
+    dt: float = 1.0 / 275.0
+    """Physics step [s] (TASK.md §2)."""
+    substeps: int = 3
+    """Physics steps per control step."""
+    use_graph: bool = True
+    """Capture one control step as a CUDA graph (also replayable on CPU)."""
+    solver: SolverConfig = field(default_factory=SolverConfig)
+    arm_drive: DriveConfig = field(default_factory=lambda: DriveConfig(stiffness=800.0, damping=40.0, effort=87.0))
+    hand_drive: DriveConfig = field(default_factory=lambda: DriveConfig(stiffness=3.0, damping=0.1, effort=0.5))
+
+    @property
+    def control_dt(self) -> float:
+        """Policy step [s]."""
+        return self.dt * self.substeps
+
+
+@dataclass(kw_only=True)
+class ObjectConfig:
+    """The handed-over object (TASK.md §7) and how the giver holds it; the long axis is local z."""
+
+    name: str
+    """One of ``handover.assets.OBJECTS`` (whose USD layer gives shape and size)."""
+    mass: float = 0.00025
+    """[kg]: the paper's code used 0.25 g; ``object.mass=0.1`` gives a realistic object."""
+    friction: float = 1.0
+    grasp_offset: float = -0.175
+    """Grasp frame origin on the long axis from the centre [m] (TASK.md §4: 0.175 m)."""
+    giver_hand_target: dict[str, float] = field(default_factory=dict)
+    """Giver hand joint targets [rad] that close the hand on this object, by joint name (others 0)."""
+    giver_hand_q: dict[str, float] = field(default_factory=dict)
+    """Giver hand joint angles [rad] where the hand settles under those targets (the reset pose)."""
+    pos_in_giver_palm: tuple[float, float, float] = (0.031, 0.06, -0.02)
+    """Object centre in the giver palm frame [m] in that grasp."""
+    quat_in_giver_palm: tuple[float, float, float, float] = (0.0, 0.70710678, -0.70710678, 0.0)
+    """Object orientation in the giver palm frame (x, y, z, w) in that grasp."""
+
+    def __post_init__(self) -> None:
+        from handover.assets.objects import check_object
+
+        check_object(self.name)
+        if self.mass <= 0:
+            raise ValueError(f"object.mass must be positive, got {self.mass}")
+
+
+@dataclass(kw_only=True)
+class SceneConfig:
+    """Where the robots stand and how the giver holds the object (TASK.md §1, §3)."""
+
+    giver_base_pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    receiver_base_pos: tuple[float, float, float] = (-1.1, 0.0, 0.0)
+    giver_home_q: tuple[float, ...] = ()
+    """Giver arm joints [rad] at the nominal handover pose."""
+    receiver_start_q: tuple[float, ...] = ()
+    """Receiver arm joints [rad] at the start of every episode."""
+    receiver_hand_open_q: dict[str, float] = field(default_factory=dict)
+    """Receiver hand joint angles [rad] at the start (others 0)."""
+
+
+
+def load_yaml(cls: type[T], path) -> T:
+    """Build a config dataclass from one YAML file of ``conf/`` (used by tests and tools)."""
+    import yaml
+
+    with open(path) as f:
+        return from_dict(cls, yaml.safe_load(f))
+
+
+def from_dict(cls: type[T], values: dict[str, Any] | None) -> T:
+    """Build a (nested) config dataclass from a plain dict, rejecting unknown keys by name."""
+    values = dict(values or {})
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(values) - set(fields))
+    if unknown:
+        raise ValueError(f"unknown {cls.__name__} keys {unknown}; allowed: {sorted(fields)}")
+    kwargs = {}
+    for name, value in values.items():
+        ftype = fields[name].type
+        sub = {"SolverConfig": SolverConfig, "DriveConfig": DriveConfig}.get(str(ftype))
+        if sub is not None and isinstance(value, dict):
+            value = from_dict(sub, value)
+        elif isinstance(value, list):
+            value = tuple(value)
+        kwargs[name] = value
+    return cls(**kwargs)

@@ -1,0 +1,147 @@
+"""The vectorised scene on Warp's CPU device: determinism, masked resets, contact sensing, the hold."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
+WORLDS = 4
+
+
+def _configs(object_name: str = "prism", **sim_overrides):
+    from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
+
+    import yaml
+
+    sim_values = yaml.safe_load((CONF / "sim" / "cpu.yaml").read_text())
+    sim_values.update(num_envs=WORLDS, **sim_overrides)
+    return (
+        from_dict(SimConfig, sim_values),
+        load_yaml(SceneConfig, CONF / "scene" / "default.yaml"),
+        load_yaml(ObjectConfig, CONF / "object" / f"{object_name}.yaml"),
+    )
+
+
+@pytest.fixture(scope="module")
+def scene():
+    from handover.sim.scene import HandoverScene
+
+    return HandoverScene(*_configs())
+
+
+def _reset_all(scene, q=None, target=None):
+    q = scene.home_joint_q() if q is None else q
+    target = scene.home_target_q(q) if target is None else target
+    scene.reset_joint_q.assign(np.tile(q, scene.num_envs).astype(np.float32))
+    scene.reset_target_q.assign(np.tile(target, scene.num_envs).astype(np.float32))
+    scene.reset_mask.fill_(True)
+    scene.reset_worlds()
+
+
+def test_worlds_started_equal_stay_equal(scene):
+    _reset_all(scene)
+    views = scene.torch_views()
+    for _ in range(20):
+        scene.step()
+    body_q = views["body_q"].numpy()
+    np.testing.assert_array_equal(body_q, np.broadcast_to(body_q[:1], body_q.shape))
+    assert np.isfinite(body_q).all()
+
+
+def test_masked_reset_restores_masked_worlds_only(scene):
+    _reset_all(scene)
+    views = scene.torch_views()
+    home_body_q = views["body_q"].numpy().copy()
+    # Drive the receivers away so every world has moved.
+    target = views["joint_target_q"]
+    target[:, scene.receiver.arm_coords] += 0.3
+    for _ in range(10):
+        scene.step()
+    moved = views["body_q"].numpy().copy()
+    moved_q = views["joint_q"].numpy().copy()
+    assert np.abs(moved - home_body_q).max() > 1e-3
+
+    mask = np.array([True, False, True, False])
+    scene.reset_mask.assign(mask)
+    scene.reset_worlds()
+    after = views["body_q"].numpy()
+    np.testing.assert_array_equal(after[~mask], moved[~mask])  # untouched, bit for bit
+    np.testing.assert_array_equal(views["joint_q"].numpy()[~mask], moved_q[~mask])
+    np.testing.assert_allclose(after[mask], home_body_q[mask], atol=1e-6)
+    assert (views["joint_qd"].numpy()[mask] == 0).all()
+
+
+def test_giver_holds_object_for_three_seconds(scene):
+    _reset_all(scene)
+    views = scene.torch_views()
+    start = views["body_q"][:, scene.object_body, :3].numpy().copy()
+    steps = round(3.0 / scene.sim_cfg.control_dt)
+    for _ in range(steps):
+        scene.step()
+    drift = np.linalg.norm(views["body_q"][:, scene.object_body, :3].numpy() - start, axis=1)
+    assert drift.max() < 0.005, drift
+    assert (views["giver_object_force"].numpy() > 0).all()
+    assert (views["overflow_count"].numpy() == 0).all()
+
+
+def test_object_on_ground_reads_its_weight():
+    from handover.sim.scene import HandoverScene
+
+    sim, scene_cfg, obj = _configs()
+    obj.mass = 0.1
+    scene = HandoverScene(sim, scene_cfg, obj)
+    q = scene.home_joint_q()
+    # Lay the prism flat on the ground, clear of both robots (half height 0.0175 m).
+    q[scene.object_coords] = [-0.5, 0.6, 0.0175, 0.0, 0.70710678, 0.0, 0.70710678]
+    _reset_all(scene, q)
+    for _ in range(60):
+        scene.step()
+    weight = obj.mass * 9.81
+    np.testing.assert_allclose(scene.torch_views()["object_ground_force"].numpy(), weight, rtol=2e-2)
+
+
+def test_no_self_contacts_at_home_pose(scene):
+    _reset_all(scene)
+    scene.step()
+    n = int(scene.contacts.rigid_contact_count.numpy()[0])
+    s0 = scene.contacts.rigid_contact_shape0.numpy()[:n]
+    s1 = scene.contacts.rigid_contact_shape1.numpy()[:n]
+    force = np.linalg.norm(scene.observables.contact_f.numpy()[:n, :3], axis=1)
+    body = scene.model.shape_body.numpy()
+    labels = scene.model.body_label
+
+    def robot(shape: int) -> str:
+        if shape < 0 or body[shape] < 0:
+            return "ground"
+        return labels[body[shape]].strip("/").split("/")[0]
+
+    self_contacts = [(a, b) for a, b, f in zip(s0, s1, force) if f > 0 and robot(a) == robot(b) != "object"]
+    assert not self_contacts
+
+
+def test_graph_replay_matches_eager_stepping():
+    from handover.sim.scene import HandoverScene
+
+    eager = HandoverScene(*_configs(use_graph=False))
+    graph = HandoverScene(*_configs(use_graph=True))
+    for s in (eager, graph):
+        _reset_all(s)
+        for _ in range(5):
+            s.step()
+    np.testing.assert_allclose(graph.torch_views()["body_q"].numpy(), eager.torch_views()["body_q"].numpy(),
+                               atol=1e-6)  # fmt: skip
+
+
+def test_bad_world_count_and_object_name_fail_clearly():
+    from handover.sim.config import ObjectConfig
+    from handover.sim.scene import HandoverScene
+
+    sim, scene_cfg, obj = _configs()
+    sim.num_envs = 0
+    with pytest.raises(ValueError, match="num_envs must be a positive integer, got 0"):
+        HandoverScene(sim, scene_cfg, obj)
+    with pytest.raises(ValueError, match="'sphere'.*prism.*short_prism.*cylinder.*short_cylinder"):
+        ObjectConfig(name="sphere")
