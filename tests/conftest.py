@@ -1,4 +1,4 @@
-"""Shared pytest fixtures: the Warp device(s) to test on and the ``gpu`` marker skip."""
+"""Shared pytest fixtures: the Warp device(s) to test on, and the ``gpu`` marker."""
 
 import pytest
 
@@ -16,11 +16,12 @@ def device(request) -> str:
 
 
 def pytest_collection_modifyitems(config, items):
+    """Deselect (not skip) ``gpu``-marked tests where there is no CUDA device: CI has none."""
     import warp as wp
 
     if wp.is_cuda_available():
         return
-    skip = pytest.mark.skip(reason="needs a CUDA device")
-    for item in items:
-        if "gpu" in item.keywords:
-            item.add_marker(skip)
+    deselected = [item for item in items if "gpu" in item.keywords]
+    if deselected:
+        config.hook.pytest_deselected(items=deselected)
+        items[:] = [item for item in items if "gpu" not in item.keywords]

@@ -4,9 +4,10 @@ name: short_cylinder
 mass: 0.00025        # [kg] the paper's code: 0.25 g; e.g. object.mass=0.1 for a realistic object
 friction: 1.0
 grasp_offset: -0.175 # grasp frame on the long axis from the centre [m] (TASK.md §4)
-# The giver's settled grasp on this object (found by closing the hand on it in simulation,
-# docs/assets.md): hand joint angles [rad] and the object pose in the giver palm frame.
-giver_hand_target: {}
-giver_hand_q: {ffj0: -0.001, ffj1: 1.557, ffj2: 1.401, ffj3: 1.483, mfj0: 0.0, mfj1: 1.565, mfj2: 1.318, mfj3: 1.512, rfj0: 0.025, rfj1: 1.511, rfj2: 1.351, rfj3: 1.515, thj0: 1.397, thj1: 0.003, thj2: 0.988, thj3: 0.996}
-pos_in_giver_palm: [0.0257, 0.0819, -0.011]
-quat_in_giver_palm: [0.0022, 0.7084, -0.7058, 0.0015]   # (x, y, z, w)
+# The giver's grasp on this object, a rest state of the simulation calibrated by
+# `python -m handover.sim.grasp NAME` (last round's drift 3.8e-05 m): targets and settled angles [rad],
+# and the object pose in the giver palm frame.
+giver_hand_target: {ffj0: -0.001, ffj1: 1.657, ffj2: 1.501, ffj3: 1.583, mfj0: 0.0, mfj1: 1.665, mfj2: 1.418, mfj3: 1.612, rfj0: 0.025, rfj1: 1.611, rfj2: 1.451, rfj3: 1.615, thj0: 1.397, thj1: 0.103, thj2: 1.088, thj3: 1.096}
+giver_hand_q: {ffj0: -0.0013, ffj1: 1.6366, ffj2: 1.4992, ffj3: 1.5816, mfj0: -0.0, mfj1: 1.6412, mfj2: 1.4162, mfj3: 1.6107, rfj0: 0.0253, rfj1: 1.6105, rfj2: 1.4493, rfj3: 1.6137, thj0: 1.3962, thj1: 0.1036, thj2: 1.0848, thj3: 1.0944}
+pos_in_giver_palm: [0.022, 0.0832, -0.0078]
+quat_in_giver_palm: [0.0946, 0.7008, -0.7007, 0.0945]   # (x, y, z, w)

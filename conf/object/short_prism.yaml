@@ -4,9 +4,10 @@ name: short_prism
 mass: 0.00025        # [kg] the paper's code: 0.25 g; e.g. object.mass=0.1 for a realistic object
 friction: 1.0
 grasp_offset: -0.175 # grasp frame on the long axis from the centre [m] (TASK.md §4)
-# The giver's settled grasp on this object (found by closing the hand on it in simulation,
-# docs/assets.md): hand joint angles [rad] and the object pose in the giver palm frame.
-giver_hand_target: {}
-giver_hand_q: {ffj0: -0.031, ffj1: 1.611, ffj2: 1.322, ffj3: 1.473, mfj0: 0.027, mfj1: 1.195, mfj2: 1.708, mfj3: 1.68, rfj0: 0.003, rfj1: 1.149, rfj2: 1.646, rfj3: 1.619, thj0: 1.37, thj1: 0.023, thj2: 0.972, thj3: 0.984}
-pos_in_giver_palm: [0.0279, 0.0725, -0.0437]
-quat_in_giver_palm: [0.0048, 0.6227, -0.7824, 0.0016]   # (x, y, z, w)
+# The giver's grasp on this object, a rest state of the simulation calibrated by
+# `python -m handover.sim.grasp NAME` (last round's drift 2.3e-05 m): targets and settled angles [rad],
+# and the object pose in the giver palm frame.
+giver_hand_target: {ffj0: -0.031, ffj1: 1.711, ffj2: 1.422, ffj3: 1.573, mfj0: 0.027, mfj1: 1.295, mfj2: 1.808, mfj3: 1.78, rfj0: 0.003, rfj1: 1.249, rfj2: 1.746, rfj3: 1.719, thj0: 1.37, thj1: 0.123, thj2: 1.072, thj3: 1.084}
+giver_hand_q: {ffj0: -0.0315, ffj1: 1.6679, ffj2: 1.4201, ffj3: 1.5711, mfj0: 0.0276, mfj1: 1.2927, mfj2: 1.8007, mfj3: 1.7763, rfj0: 0.003, rfj1: 1.249, rfj2: 1.7431, rfj3: 1.7161, thj0: 1.3702, thj1: 0.1238, thj2: 1.069, thj3: 1.0828}
+pos_in_giver_palm: [0.023, 0.0711, -0.05]
+quat_in_giver_palm: [-0.0286, 0.6019, -0.7971, -0.0381]   # (x, y, z, w)

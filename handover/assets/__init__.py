@@ -4,7 +4,7 @@
 layers are committed, so simulation needs neither the network nor the converter.
 """
 
-from handover.assets.build import ASSETS_DIR, build, object_usd_path, robot_usd_path
+from handover.assets.build import ASSETS_DIR, build, object_usd_path, robot_usd_path, schema_resolvers
 from handover.assets.objects import OBJECT_MASS, OBJECT_PRIM, OBJECTS
 from handover.assets.robots import (
     FINGER_BASE_LINKS,
@@ -41,4 +41,5 @@ __all__ = [
     "build",
     "object_usd_path",
     "robot_usd_path",
+    "schema_resolvers",
 ]

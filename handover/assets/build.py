@@ -13,6 +13,18 @@ ASSETS_DIR = Path(__file__).resolve().parents[2] / "assets_usd"
 """The committed layers (repository root ``assets_usd/``)."""
 
 
+def schema_resolvers() -> list:
+    """Schema resolvers the layers are written for and tested with: pass them to ``add_usd``.
+
+    MuJoCo's (``mjc:*``) first, then Newton's. Without :class:`~newton.usd.SchemaResolverMjc`
+    Newton drops the joint armature and MuJoCo's default joint-limit softness (``MjcJointAPI``).
+    The builder needs ``SolverMuJoCo.register_custom_attributes`` first.
+    """
+    from newton.usd import SchemaResolverMjc, SchemaResolverNewton
+
+    return [SchemaResolverMjc(), SchemaResolverNewton()]
+
+
 def robot_usd_path(name: str, assets_dir: Path = ASSETS_DIR) -> Path:
     """Physics layer of robot ``name`` ("giver" or "receiver")."""
     if name not in ROBOTS:

@@ -106,7 +106,6 @@ class SceneConfig:
     """Receiver hand joint angles [rad] at the start (others 0)."""
 
 
-
 def load_yaml(cls: type[T], path) -> T:
     """Build a config dataclass from one YAML file of ``conf/`` (used by tests and tools)."""
     import yaml

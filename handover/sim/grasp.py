@@ -2,8 +2,9 @@
 
 The reset places the object rigidly in the closed giver hand, so the hand angles and the object's
 pose in the palm must be a rest state of the simulation, or the object jumps at every reset. This
-tool starts from the values in ``conf/object/<name>.yaml``, targets ``squeeze`` rad past them on the
-flexion joints (so the hand keeps gripping), lets one world settle for ``seconds`` with gravity, and
+tool starts from the values in ``conf/object/<name>.yaml``; where the file has no targets yet it
+targets ``squeeze`` rad past the angles on the flexion joints (so the hand keeps gripping). It lets
+one world settle for ``seconds`` with gravity, and
 repeats from the settled state until the object stops moving; it prints the YAML block to paste.
 """
 
@@ -28,7 +29,8 @@ def calibrate_giver_grasp(obj: ObjectConfig, *, squeeze: float, seconds: float, 
 
     sim = from_dict(SimConfig, {**yaml.safe_load((CONF / "sim" / "cpu.yaml").read_text()), "num_envs": 1})
     scene = HandoverScene(sim, load_yaml(SceneConfig, CONF / "scene" / "default.yaml"), obj)
-    obj.giver_hand_target = {n: round(q + squeeze if n[-1] in "123" else q, 4) for n, q in obj.giver_hand_q.items()}
+    if not obj.giver_hand_target:  # keep existing targets so that a rerun converges instead of creeping
+        obj.giver_hand_target = {n: round(q + squeeze if n[-1] in "123" else q, 4) for n, q in obj.giver_hand_q.items()}
     views = scene.torch_views()
     drifts = []
     for _ in range(rounds):
@@ -47,7 +49,7 @@ def calibrate_giver_grasp(obj: ObjectConfig, *, squeeze: float, seconds: float, 
         obj.pos_in_giver_palm = tuple(round(float(x), 4) for x in in_palm.p)
         obj.quat_in_giver_palm = tuple(round(float(x), 4) for x in wp.normalize(in_palm.q))
         angles = views["joint_q"][0, scene.giver.hand_coords].numpy()
-        obj.giver_hand_q = {n: round(float(a), 4) for n, a in zip(HAND_JOINTS, angles)}
+        obj.giver_hand_q = {n: round(float(a), 4) for n, a in zip(HAND_JOINTS, angles, strict=True)}
     return {
         "giver_hand_target": obj.giver_hand_target,
         "giver_hand_q": obj.giver_hand_q,

@@ -11,11 +11,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import newton
 import numpy as np
 import warp as wp
 
-import newton
-from handover.assets import GIVER, RECEIVER, SENSOR_LINKS, object_usd_path, robot_usd_path
+from handover.assets import GIVER, RECEIVER, SENSOR_LINKS, object_usd_path, robot_usd_path, schema_resolvers
 from handover.assets.robots import HAND_JOINTS, RobotSpec
 from handover.sim.config import ObjectConfig, SceneConfig, SimConfig
 from handover.sim.contacts import (
@@ -117,14 +117,15 @@ class HandoverScene:
             world.add_usd(
                 str(robot_usd_path(robot.name)),
                 xform=wp.transform(wp.vec3(*base), wp.quat_identity()),
-                enable_self_collisions=False,
                 load_visual_shapes=False,
+                schema_resolvers=schema_resolvers(),
             )
             spans[robot.name] = (b0, world.body_count)
             spans[robot.name + "_shapes"] = (s0, world.shape_count)
             spans[robot.name + "_joints"] = (j0, world.joint_count)
         b0, s0, c0 = world.body_count, world.shape_count, world.joint_coord_count
-        world.add_usd(str(object_usd_path(self.object_cfg.name)), load_visual_shapes=False)
+        object_path = str(object_usd_path(self.object_cfg.name))
+        world.add_usd(object_path, load_visual_shapes=False, schema_resolvers=schema_resolvers())
         spans["object"] = (b0, world.body_count)
         spans["object_shapes"] = (s0, world.shape_count)
         spans["object_coords"] = (c0, world.joint_coord_count)
@@ -226,8 +227,13 @@ class HandoverScene:
                 for force in self._contact_outputs():
                     force.zero_()
             self.solver.step(self.state, self.state, self.control, self.contacts, dt, observables=self.observables)
-            wp.launch(count_overflows, dim=self.num_envs, inputs=[self.observables.overflow],
-                      outputs=[self.overflow_count], device=self.device)  # fmt: skip
+            wp.launch(
+                count_overflows,
+                dim=self.num_envs,
+                inputs=[self.observables.overflow],
+                outputs=[self.overflow_count],
+                device=self.device,
+            )
         # Contacts of the last physics step of the control step are the ones the task sees.
         wp.launch(
             accumulate_contact_forces,
@@ -293,8 +299,13 @@ class HandoverScene:
         wp.launch(
             _write_reset_joints,
             dim=(self.num_envs, self.coords_per_world),
-            inputs=[self.reset_mask, self.reset_joint_q, self.reset_target_q, self.coords_per_world,
-                    self.dofs_per_world],  # fmt: skip
+            inputs=[
+                self.reset_mask,
+                self.reset_joint_q,
+                self.reset_target_q,
+                self.coords_per_world,
+                self.dofs_per_world,
+            ],
             outputs=[self.state.joint_q, self.state.joint_qd, self.control.joint_target_q, self.overflow_count],
             device=self.device,
         )
@@ -330,8 +341,8 @@ class HandoverScene:
         state = self.model.state()
         joint_q = self.model.joint_q.numpy()
         joint_q[: self.coords_per_world] = q
-        newton.eval_fk(self.model, wp.array(joint_q, dtype=wp.float32, device=self.device),
-                       self.model.joint_qd, state)  # fmt: skip
+        joint_q = wp.array(joint_q, dtype=wp.float32, device=self.device)
+        newton.eval_fk(self.model, joint_q, self.model.joint_qd, state)
         return wp.transform(*state.body_q.numpy()[palm_body])
 
     # ------------------------------------------------------------------ views

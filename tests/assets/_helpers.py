@@ -9,7 +9,8 @@ import mujoco
 import newton
 import warp as wp
 from newton.solvers import SolverMuJoCo
-from newton.usd import SchemaResolverMjc, SchemaResolverNewton
+
+from handover.assets import schema_resolvers
 
 wp.config.quiet = True
 
@@ -23,7 +24,7 @@ def new_builder() -> newton.ModelBuilder:
 def load_usd(path) -> newton.ModelBuilder:
     """A builder holding one USD layer, imported the way the scene imports it."""
     builder = new_builder()
-    builder.add_usd(str(path), schema_resolvers=[SchemaResolverMjc(), SchemaResolverNewton()])
+    builder.add_usd(str(path), schema_resolvers=schema_resolvers())
     return builder
 
 

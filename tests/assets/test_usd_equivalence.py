@@ -19,10 +19,9 @@ import newton
 import numpy as np
 import pytest
 import warp as wp
-from newton.usd import SchemaResolverMjc, SchemaResolverNewton
 from scipy.spatial import cKDTree
 
-from handover.assets import robot_usd_path
+from handover.assets import robot_usd_path, schema_resolvers
 from handover.assets.geometry import mesh_hull
 from handover.assets.robots import (
     FINGER_BASE_LINKS,
@@ -251,11 +250,7 @@ def test_base_xform(robot_pair: RobotPair):
     """``add_usd(xform=...)`` places the whole robot rigidly (how the scene mounts the bases)."""
     base = wp.transform((-1.25, 0.3, 0.1), wp.quat_from_axis_angle(wp.vec3(0.0, 0.0, 1.0), 2.5))
     builder = new_builder()
-    builder.add_usd(
-        str(robot_usd_path(robot_pair.name)),
-        xform=base,
-        schema_resolvers=[SchemaResolverMjc(), SchemaResolverNewton()],
-    )
+    builder.add_usd(str(robot_usd_path(robot_pair.name)), xform=base, schema_resolvers=schema_resolvers())
     model = builder.finalize()
     moved, here = model.state(), robot_pair.usd.model.state()
     newton.eval_fk(model, model.joint_q, model.joint_qd, moved)

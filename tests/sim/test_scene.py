@@ -12,9 +12,9 @@ WORLDS = 4
 
 
 def _configs(object_name: str = "prism", **sim_overrides):
-    from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
-
     import yaml
+
+    from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
 
     sim_values = yaml.safe_load((CONF / "sim" / "cpu.yaml").read_text())
     sim_values.update(num_envs=WORLDS, **sim_overrides)
@@ -74,7 +74,11 @@ def test_masked_reset_restores_masked_worlds_only(scene):
     assert (views["joint_qd"].numpy()[mask] == 0).all()
 
 
-def test_giver_holds_object_for_three_seconds(scene):
+@pytest.mark.parametrize("object_name", ["prism", "short_prism", "cylinder", "short_cylinder"])
+def test_giver_holds_object_for_three_seconds(object_name):
+    from handover.sim.scene import HandoverScene
+
+    scene = HandoverScene(*_configs(object_name))
     _reset_all(scene)
     views = scene.torch_views()
     start = views["body_q"][:, scene.object_body, :3].numpy().copy()
@@ -118,7 +122,9 @@ def test_no_self_contacts_at_home_pose(scene):
             return "ground"
         return labels[body[shape]].strip("/").split("/")[0]
 
-    self_contacts = [(a, b) for a, b, f in zip(s0, s1, force) if f > 0 and robot(a) == robot(b) != "object"]
+    self_contacts = [
+        (a, b) for a, b, f in zip(s0, s1, force, strict=True) if f > 0 and robot(a) == robot(b) != "object"
+    ]
     assert not self_contacts
 
 
@@ -143,5 +149,5 @@ def test_bad_world_count_and_object_name_fail_clearly():
     sim.num_envs = 0
     with pytest.raises(ValueError, match="num_envs must be a positive integer, got 0"):
         HandoverScene(sim, scene_cfg, obj)
-    with pytest.raises(ValueError, match="'sphere'.*prism.*short_prism.*cylinder.*short_cylinder"):
+    with pytest.raises(ValueError, match=r"'sphere'.*prism.*short_prism.*cylinder.*short_cylinder"):
         ObjectConfig(name="sphere")

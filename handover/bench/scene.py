@@ -1,0 +1,91 @@
+"""Scene throughput: env-steps/s of the bare simulation (no policy, no task logic).
+
+Every world holds the nominal handover pose with constant targets; the timed loop replays the
+captured control step. Build time, first step (kernel compilation and graph capture) and the timed
+steps are reported separately, so kernel compilation never counts as throughput.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--world-counts", type=int, nargs="+", default=[1024, 4096])
+    parser.add_argument("--sim", default="gpu", help="preset in conf/sim/ (gpu or cpu)")
+    parser.add_argument("--object", default="prism")
+    parser.add_argument("--steps", type=int, default=200, help="timed control steps")
+    parser.add_argument("--warmup", type=int, default=10, help="untimed control steps after the first")
+    parser.add_argument("--no-graph", action="store_true", help="step eagerly instead of replaying a graph")
+    parser.add_argument("--output", default=None, help="write the results as JSON to this path")
+
+
+def run_scene_bench(args: argparse.Namespace) -> list[dict]:
+    import warp as wp
+
+    from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
+    from handover.sim.scene import HandoverScene
+
+    sim_values = yaml.safe_load((CONF / "sim" / f"{args.sim}.yaml").read_text())
+    scene_cfg = load_yaml(SceneConfig, CONF / "scene" / "default.yaml")
+    results = []
+    for worlds in args.world_counts:
+        sim = from_dict(SimConfig, {**sim_values, "num_envs": worlds, "use_graph": not args.no_graph})
+        obj = load_yaml(ObjectConfig, CONF / "object" / f"{args.object}.yaml")
+        t0 = time.perf_counter()
+        scene = HandoverScene(sim, scene_cfg, obj)
+        q = scene.home_joint_q()
+        scene.reset_joint_q.assign(np.tile(q, worlds).astype(np.float32))
+        scene.reset_target_q.assign(np.tile(scene.home_target_q(q), worlds).astype(np.float32))
+        scene.reset_mask.fill_(True)
+        scene.reset_worlds()
+        wp.synchronize()
+        t1 = time.perf_counter()
+        scene.step()
+        wp.synchronize()
+        t2 = time.perf_counter()
+        for _ in range(args.warmup):
+            scene.step()
+        wp.synchronize()
+        t3 = time.perf_counter()
+        for _ in range(args.steps):
+            scene.step()
+        wp.synchronize()
+        elapsed = time.perf_counter() - t3
+        overflows = int(scene.overflow_count.numpy().sum())
+        row = {
+            "device": str(scene.device),
+            "device_name": scene.device.name,
+            "worlds": worlds,
+            "graph": not args.no_graph,
+            "build_s": round(t1 - t0, 2),
+            "first_step_s": round(t2 - t1, 2),
+            "env_steps_per_s": round(worlds * args.steps / elapsed),
+            "physics_steps_per_s": round(worlds * args.steps * sim.substeps / elapsed),
+            "overflowing_world_steps": overflows,
+            "finite": bool(np.isfinite(scene.state.body_q.numpy()).all()),
+            **_memory(scene.device),
+        }
+        results.append(row)
+        print(" ".join(f"{k}={v}" for k, v in row.items()), flush=True)
+        del scene
+    if args.output:
+        Path(args.output).write_text(json.dumps(results, indent=2))
+    return results
+
+
+def _memory(device) -> dict:
+    if not device.is_cuda:
+        return {}
+    import torch
+
+    free, total = torch.cuda.mem_get_info(device.ordinal)
+    return {"gpu_memory_used_gib": round((total - free) / 2**30, 2)}
