@@ -151,3 +151,15 @@ def test_bad_world_count_and_object_name_fail_clearly():
         HandoverScene(sim, scene_cfg, obj)
     with pytest.raises(ValueError, match=r"'sphere'.*prism.*short_prism.*cylinder.*short_cylinder"):
         ObjectConfig(name="sphere")
+
+
+def test_torch_views_share_memory_and_survive_steps_and_resets(scene):
+    """The captured graph binds buffer addresses: views must alias the Warp arrays for good."""
+    views = scene.torch_views()
+    pointers = {name: view.data_ptr() for name, view in views.items()}
+    _reset_all(scene)
+    scene.step()
+    assert {name: view.data_ptr() for name, view in scene.torch_views().items()} == pointers
+    assert views["body_q"].data_ptr() == scene.state.body_q.ptr
+    views["joint_target_q"][0, scene.receiver.arm_coords[0]] = 0.123
+    assert scene.control.joint_target_q.numpy()[scene.receiver.arm_coords[0]] == np.float32(0.123)
