@@ -69,9 +69,13 @@ GIVER = RobotSpec(
     arm_entry="ur5e",
     flange_site="attachment_site",
     arm_joints=(
-        "shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint",
-        "wrist_1_joint", "wrist_2_joint", "wrist_3_joint",
-    ),  # fmt: skip
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ),
 )
 
 RECEIVER = RobotSpec(

@@ -1,0 +1,19 @@
+# python -m handover.train: PPO (RSL-RL) on the handover task. Groups and keys: docs/training.md.
+defaults:
+  - sim: gpu
+  - scene: default
+  - object: prism
+  - reward: dq
+  - perturbation: none
+  - task: default
+  - agent: default
+  - _self_
+
+seed: 0
+num_envs: ${agent.num_envs}             # worlds; null = the sim preset's (sim.num_envs)
+max_iterations: ${agent.max_iterations} # learning iterations of the whole run, resumed ones included
+time_budget_s: null   # wall-clock budget [s]; the run stops after the iteration that exceeds it
+resume: null          # null | a run dir (its latest model_<it>.pt) | a checkpoint file
+save_interval: 100    # checkpoint every this many iterations, and after the last one
+device: null          # torch device of the policy; null = the env's device
+env_factory: handover.task:make_env   # "module:function" that builds the VecEnv from this config

@@ -1,0 +1,117 @@
+"""Env throughput: env-steps/s of the whole ``HandoverEnv.step`` with random actions.
+
+Each case builds the env (scene, reset bank, buffers), takes a first step (graph capture), a few
+untimed warm-up steps, then times ``--steps`` steps. The first env built in the process pays for
+loading (or, with an empty ``--kernel-cache``, compiling) every Warp module: its ``build_s`` is the
+cold start; ``warm_build_s`` rebuilds the first case once more with everything loaded.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+import yaml
+
+CONF = Path(__file__).resolve().parents[2] / "conf"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--world-counts", type=int, nargs="+", default=[1024, 4096])
+    parser.add_argument("--sim", default="gpu", help="preset in conf/sim/ (gpu or cpu)")
+    parser.add_argument("--object", default="prism")
+    parser.add_argument("--reward", default="dq")
+    parser.add_argument("--perturbation", default="none")
+    parser.add_argument("--graph", choices=["on", "off", "both"], default="both",
+                        help="replay one captured graph per step, step eagerly, or measure both")  # fmt: skip
+    parser.add_argument("--steps", type=int, default=200, help="timed env steps")
+    parser.add_argument("--warmup", type=int, default=10, help="untimed env steps after the first")
+    parser.add_argument("--bank-size", type=int, default=None, help="task.bank_size (default: the task preset's)")
+    parser.add_argument("--kernel-cache", default=None, help="Warp kernel cache dir (an empty one: cold start)")
+    parser.add_argument("--output", default=None, help="write the results as JSON to this path")
+
+
+def _config(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
+    def group(name: str, value: str) -> dict:
+        return yaml.safe_load((CONF / name / f"{value}.yaml").read_text())
+
+    task = group("task", "default")
+    if args.bank_size is not None:
+        task["bank_size"] = args.bank_size
+    return {
+        "sim": {**group("sim", args.sim), "num_envs": worlds, "use_graph": graph},
+        "scene": group("scene", "default"),
+        "object": group("object", args.object),
+        "reward": group("reward", args.reward),
+        "perturbation": group("perturbation", args.perturbation),
+        "task": task,
+    }
+
+
+def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
+    import torch
+    import warp as wp
+
+    from handover.task import make_env
+
+    t0 = time.perf_counter()
+    env = make_env(_config(args, worlds, graph))
+    wp.synchronize()
+    t1 = time.perf_counter()
+    generator = torch.Generator(device=env.device).manual_seed(0)
+    shape, torch_device = (env.num_envs, env.num_actions), env.device
+
+    def actions() -> torch.Tensor:
+        return torch.rand(shape, generator=generator, device=torch_device) * 2 - 1
+
+    env.step(actions())
+    wp.synchronize()
+    t2 = time.perf_counter()
+    for _ in range(args.warmup):
+        env.step(actions())
+    wp.synchronize()
+    t3 = time.perf_counter()
+    for _ in range(args.steps):
+        obs, rewards, _, _ = env.step(actions())
+    wp.synchronize()
+    elapsed = time.perf_counter() - t3
+    device = env.scene.device
+    row = {
+        "device": str(device),
+        "device_name": device.name,
+        "worlds": worlds,
+        "graph": graph,
+        "build_s": round(t1 - t0, 2),
+        "first_step_s": round(t2 - t1, 2),
+        "env_steps_per_s": round(worlds * args.steps / elapsed),
+        "bank_accepted": env.bank.arm_q.shape[0],
+        "bank_rejection_rate": round(env.bank.rejection_rate, 3),
+        "finite": bool(torch.isfinite(obs["policy"]).all() and torch.isfinite(rewards).all()),
+    }
+    if device.is_cuda:
+        free, total = torch.cuda.mem_get_info(device.ordinal)
+        row["gpu_memory_used_gib"] = round((total - free) / 2**30, 2)
+    del env
+    return row
+
+
+def run_env_bench(args: argparse.Namespace) -> list[dict]:
+    """Run every (world count, graph mode) case; print one line per case and return the rows."""
+    import warp as wp
+
+    if args.kernel_cache:
+        wp.config.kernel_cache_dir = args.kernel_cache
+    modes = {"on": [True], "off": [False], "both": [True, False]}[args.graph]
+    results = []
+    for worlds in args.world_counts:
+        for graph in modes:
+            row = _measure(args, worlds, graph)
+            if not results:  # everything is loaded now: the same case again is the warm start
+                row["warm_build_s"] = _measure(args, worlds, graph)["build_s"]
+            results.append(row)
+            print(" ".join(f"{k}={v}" for k, v in row.items()), flush=True)
+    if args.output:
+        Path(args.output).write_text(json.dumps(results, indent=2))
+    return results

@@ -1,0 +1,361 @@
+"""Warp kernels of the episode logic: end conditions, statistics, reset draws, the moving giver.
+
+One thread per world, no host synchronisation: everything here runs inside the captured step.
+Episode statistics are summed on the device into ``log_sum`` / ``log_count`` (one slot per key of
+:data:`EPISODE_LOG_KEYS`); the host reads and clears them every ``task.log_interval`` steps.
+"""
+
+from __future__ import annotations
+
+import warp as wp
+
+from handover.kernels import REWARD_TERM_NAMES
+from handover.kernels.task_frames import TaskParams, quat_from_euler_xyz
+
+OUTCOME_SUCCESS = wp.constant(1)
+OUTCOME_DROP = wp.constant(2)
+OUTCOME_TOOL_LOW = wp.constant(4)
+OUTCOME_TOOL_FAST = wp.constant(8)
+OUTCOME_RECEIVER_GROUND = wp.constant(16)
+OUTCOME_TIMEOUT = wp.constant(32)
+OUTCOME_NONFINITE = wp.constant(64)
+OUTCOME_GRASPED = wp.constant(128)
+"""Not an ending: the (sticky) grasp holds at this step."""
+TERMINAL = wp.constant(1 + 2 + 4 + 8 + 16 + 64)
+"""Outcome bits that end an episode as a terminal state (not a time-out)."""
+ENDING = wp.constant(1 + 2 + 4 + 8 + 16 + 32 + 64)
+
+EPISODE_LOG_KEYS = (
+    "/episode/success",
+    "/episode/grasp",
+    "/episode/drop",
+    "/episode/timeout",
+    "/episode/fail_tool_low",
+    "/episode/fail_tool_fast",
+    "/episode/fail_receiver_ground",
+    "/episode/nonfinite_resets",
+    "/episode/length",
+    "/episode/time_to_grasp",
+    "/episode/final_distance",
+    "/episode/final_distance_translation",
+    "/episode/final_distance_rotation",
+    "/episode/final_target_distance",
+    "/episode/final_target_distance_translation",
+    "/episode/final_target_distance_rotation",
+    "/episode/contact_overflows",
+    "/episode/return",
+    *(f"/reward/{term}" for term in REWARD_TERM_NAMES),
+)
+"""Per-episode statistics, averaged over the episodes that ended since the last read. Flags are
+rates; ``length`` and ``time_to_grasp`` (grasped episodes only) are in seconds; distances are the
+last step's d(hand, grasp) and d(grasp, target) (total, translation [m], rotation); ``/reward/*``
+are the episode sums of each reward term. Non-finite episodes count only in ``nonfinite_resets``."""
+
+LOG_FLAGS = wp.constant(0)  # success, grasp, drop, timeout, three fails, nonfinite: slots 0-7
+LOG_LENGTH = wp.constant(EPISODE_LOG_KEYS.index("/episode/length"))
+LOG_TIME_TO_GRASP = wp.constant(EPISODE_LOG_KEYS.index("/episode/time_to_grasp"))
+LOG_DISTANCES = wp.constant(EPISODE_LOG_KEYS.index("/episode/final_distance"))
+LOG_OVERFLOWS = wp.constant(EPISODE_LOG_KEYS.index("/episode/contact_overflows"))
+LOG_RETURN = wp.constant(EPISODE_LOG_KEYS.index("/episode/return"))
+LOG_TERMS = wp.constant(LOG_RETURN + 1)
+
+
+@wp.func
+def world_is_finite(body_q: wp.array[wp.transform], body_qd: wp.array[wp.spatial_vector],
+                    joint_q: wp.array[float], w: int, params: TaskParams) -> bool:  # fmt: skip
+    for b in range(w * params.bodies_per_world, (w + 1) * params.bodies_per_world):
+        for k in range(7):
+            if not wp.isfinite(body_q[b][k]):
+                return False
+        for k in range(6):
+            if not wp.isfinite(body_qd[b][k]):
+                return False
+    for c in range(w * params.coords_per_world, (w + 1) * params.coords_per_world):
+        if not wp.isfinite(joint_q[c]):
+            return False
+    return True
+
+
+@wp.kernel
+def update_episode_end(
+    body_q: wp.array[wp.transform],
+    body_qd: wp.array[wp.spatial_vector],
+    joint_q: wp.array[float],
+    target_distance: wp.array[wp.vec3],
+    grasp_now: wp.array[wp.bool],
+    grasped: wp.array[wp.bool],
+    giver_object_force: wp.array[float],
+    receiver_ground_force: wp.array[float],
+    params: TaskParams,
+    # state, read and updated
+    episode_length: wp.array[wp.int64],
+    # outputs
+    success: wp.array[wp.bool],
+    outcome: wp.array[wp.int32],
+):
+    """Count the step and set the outcome bits: TASK.md §9 endings, non-finite state, grasp held."""
+    w = wp.tid()
+    episode_length[w] = episode_length[w] + wp.int64(1)
+    success[w] = False
+    if not world_is_finite(body_q, body_qd, joint_q, w, params):
+        outcome[w] = OUTCOME_NONFINITE
+        return
+    first = w * params.bodies_per_world
+    tool = body_q[first + params.tool_body]
+    out = int(0)  # noqa: UP018, RUF046
+    # The grasp of this very step counts (the reward kernel makes it sticky after this kernel).
+    if grasped[w] or grasp_now[w]:
+        out = out | OUTCOME_GRASPED
+        reached = target_distance[w][1] < params.success_distance
+        if reached and giver_object_force[w] <= params.giver_release_force:
+            out = out | OUTCOME_SUCCESS
+            success[w] = True
+    if wp.transform_get_translation(body_q[first + params.object_body])[2] < params.drop_height:
+        out = out | OUTCOME_DROP
+    if wp.transform_get_translation(tool)[2] < params.tool_min_height:
+        out = out | OUTCOME_TOOL_LOW
+    if wp.length(wp.spatial_top(body_qd[first + params.tool_body])) > params.tool_max_speed:
+        out = out | OUTCOME_TOOL_FAST
+    if receiver_ground_force[w] > 0.0:
+        out = out | OUTCOME_RECEIVER_GROUND
+    if episode_length[w] >= wp.int64(params.max_episode_length):
+        out = out | OUTCOME_TIMEOUT
+    outcome[w] = out
+
+
+@wp.func
+def log_value(log_sum: wp.array[float], log_count: wp.array[float], key: int, value: float):
+    wp.atomic_add(log_sum, key, value)
+    wp.atomic_add(log_count, key, 1.0)
+
+
+@wp.kernel
+def record_episode_end(
+    outcome: wp.array[wp.int32],
+    terms: wp.array2d[float],
+    grasped: wp.array[wp.bool],
+    hand_distance: wp.array[wp.vec3],
+    target_distance: wp.array[wp.vec3],
+    overflow_count: wp.array[wp.int32],
+    params: TaskParams,
+    # state, read and updated
+    reward: wp.array[float],
+    episode_terms: wp.array2d[float],
+    grasp_step: wp.array[wp.int32],
+    episode_length: wp.array[wp.int64],
+    # outputs
+    dones: wp.array[wp.int64],
+    time_outs: wp.array[wp.bool],
+    reset_mask: wp.array[wp.bool],
+    log_sum: wp.array[float],
+    log_count: wp.array[float],
+):
+    """Sum the episode, and for worlds that end: dones, time-outs, statistics, reset mask."""
+    w = wp.tid()
+    out = outcome[w]
+    finite = (out & OUTCOME_NONFINITE) == 0
+    if finite:
+        for t in range(terms.shape[1]):
+            episode_terms[w, t] += terms[w, t]
+        if grasped[w] and grasp_step[w] < 0:
+            grasp_step[w] = int(episode_length[w])
+    else:
+        reward[w] = 0.0
+    done = (out & ENDING) != 0
+    time_out = (out & OUTCOME_TIMEOUT) != 0 and (out & TERMINAL) == 0
+    if params.success_counts_as_timeout != 0 and (out & OUTCOME_SUCCESS) != 0:
+        time_out = True
+    dones[w] = wp.where(done, wp.int64(1), wp.int64(0))
+    time_outs[w] = time_out
+    reset_mask[w] = done
+    if not done:
+        return
+    log_value(log_sum, log_count, LOG_FLAGS + 7, wp.where(finite, 0.0, 1.0))
+    if finite:
+        log_value(log_sum, log_count, LOG_FLAGS + 0, wp.where((out & OUTCOME_SUCCESS) != 0, 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_FLAGS + 1, wp.where(grasped[w], 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_FLAGS + 2, wp.where((out & OUTCOME_DROP) != 0, 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_FLAGS + 3, wp.where((out & TERMINAL) == 0, 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_FLAGS + 4, wp.where((out & OUTCOME_TOOL_LOW) != 0, 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_FLAGS + 5, wp.where((out & OUTCOME_TOOL_FAST) != 0, 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_FLAGS + 6, wp.where((out & OUTCOME_RECEIVER_GROUND) != 0, 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_LENGTH, float(episode_length[w]) * params.control_dt)
+        if grasp_step[w] >= 0:
+            log_value(log_sum, log_count, LOG_TIME_TO_GRASP, float(grasp_step[w]) * params.control_dt)
+        for k in range(3):
+            log_value(log_sum, log_count, LOG_DISTANCES + k, hand_distance[w][k])
+            log_value(log_sum, log_count, LOG_DISTANCES + 3 + k, target_distance[w][k])
+        log_value(log_sum, log_count, LOG_OVERFLOWS, float(overflow_count[w]))
+        total = float(0.0)  # noqa: UP018
+        for t in range(terms.shape[1]):
+            total += episode_terms[w, t]
+            log_value(log_sum, log_count, LOG_TERMS + t, episode_terms[w, t])
+        log_value(log_sum, log_count, LOG_RETURN, total)
+    for t in range(terms.shape[1]):
+        episode_terms[w, t] = 0.0
+    grasp_step[w] = -1
+    episode_length[w] = wp.int64(0)
+
+
+@wp.kernel
+def prepare_reset(
+    reset_mask: wp.array[wp.bool],
+    seed: int,
+    home_q: wp.array[float],
+    home_target_q: wp.array[float],
+    bank_arm_q: wp.array2d[float],
+    bank_object_q: wp.array2d[float],
+    bank_offset: wp.array2d[float],
+    giver_arm_coords: wp.array[wp.int32],
+    object_coords: wp.array[wp.int32],
+    linear_speed: float,
+    angular_speed: float,
+    params: TaskParams,
+    # state, read and updated
+    episode_count: wp.array[wp.int32],
+    # outputs
+    reset_joint_q: wp.array[float],
+    reset_target_q: wp.array[float],
+    bank_index: wp.array[wp.int32],
+    giver_offset: wp.array2d[float],
+    giver_velocity: wp.array2d[float],
+):
+    """Draw a bank entry per resetting world (seeded by world and episode count) into the reset buffers."""
+    w = wp.tid()
+    if not reset_mask[w]:
+        return
+    # One random stream per (world, episode): draws never depend on other worlds or on timing.
+    state = wp.rand_init(seed, w + reset_mask.shape[0] * episode_count[w])
+    episode_count[w] = episode_count[w] + 1
+    k = int(wp.randu(state) % wp.uint32(bank_arm_q.shape[0]))
+    bank_index[w] = k
+    base = w * params.coords_per_world
+    for c in range(params.coords_per_world):
+        reset_joint_q[base + c] = home_q[c]
+        reset_target_q[base + c] = home_target_q[c]
+    for j in range(giver_arm_coords.shape[0]):
+        reset_joint_q[base + giver_arm_coords[j]] = bank_arm_q[k, j]
+        reset_target_q[base + giver_arm_coords[j]] = bank_arm_q[k, j]
+    for c in range(7):
+        reset_joint_q[base + object_coords[c]] = bank_object_q[k, c]
+        reset_target_q[base + object_coords[c]] = bank_object_q[k, c]
+    v = wp.sample_unit_sphere_surface(state) * linear_speed
+    omega = wp.sample_unit_sphere_surface(state) * angular_speed
+    for c in range(3):
+        giver_offset[w, c] = bank_offset[k, c]
+        giver_offset[w, 3 + c] = bank_offset[k, 3 + c]
+        giver_velocity[w, c] = v[c]
+        giver_velocity[w, 3 + c] = omega[c]
+
+
+@wp.func
+def euler_rate_matrix(e: wp.vec3) -> wp.mat33:
+    """E with omega = E d(e)/dt for R = Rz(e.z) Ry(e.y) Rx(e.x), omega in the world frame."""
+    cy = wp.cos(e[1])
+    sy = wp.sin(e[1])
+    cz = wp.cos(e[2])
+    sz = wp.sin(e[2])
+    return wp.mat33(cz * cy, -sz, 0.0, sz * cy, cz, 0.0, -sy, 0.0, 1.0)
+
+
+@wp.kernel
+def move_giver_target(
+    nominal: wp.transform,
+    position_range: wp.vec3,
+    rotation_range: wp.vec3,
+    angular_speed: float,
+    dt: float,
+    # state, read and updated
+    giver_offset: wp.array2d[float],
+    giver_velocity: wp.array2d[float],
+    # outputs
+    giver_target: wp.array[wp.transform],
+):
+    """Advance the giver palm target at constant speeds, turning back at the faces of the reset box.
+
+    Position offsets: a velocity component whose step would leave the box is reversed first. The
+    orientation is R_xyz(e) R_nominal; omega (world frame, |omega| = angular_speed) moves e at
+    E(e)^-1 omega; a component of that rate that would leave its range is reversed and omega
+    rescaled to angular_speed. Every step thus moves at exactly both speeds and stays in the box.
+    """
+    w = wp.tid()
+    p = wp.vec3(giver_offset[w, 0], giver_offset[w, 1], giver_offset[w, 2])
+    e = wp.vec3(giver_offset[w, 3], giver_offset[w, 4], giver_offset[w, 5])
+    v = wp.vec3(giver_velocity[w, 0], giver_velocity[w, 1], giver_velocity[w, 2])
+    omega = wp.vec3(giver_velocity[w, 3], giver_velocity[w, 4], giver_velocity[w, 5])
+    rate_of_e = wp.inverse(euler_rate_matrix(e))
+    e_rate = rate_of_e * omega
+    turned = bool(False)  # noqa: UP018
+    for k in range(3):
+        if wp.abs(p[k] + v[k] * dt) > position_range[k]:
+            v[k] = -v[k]
+        if wp.abs(e[k] + e_rate[k] * dt) > rotation_range[k]:
+            e_rate[k] = -e_rate[k]
+            turned = True
+    if turned:
+        omega = wp.normalize(euler_rate_matrix(e) * e_rate) * angular_speed
+        e_rate = rate_of_e * omega
+    p = p + v * dt
+    e = e + e_rate * dt
+    for k in range(3):  # only float rounding can be left outside
+        p[k] = wp.clamp(p[k], -position_range[k], position_range[k])
+        e[k] = wp.clamp(e[k], -rotation_range[k], rotation_range[k])
+    for k in range(3):
+        giver_offset[w, k] = p[k]
+        giver_offset[w, 3 + k] = e[k]
+        giver_velocity[w, k] = v[k]
+        giver_velocity[w, 3 + k] = omega[k]
+    giver_target[w] = wp.transform(
+        wp.transform_get_translation(nominal) + p, quat_from_euler_xyz(e) * wp.transform_get_rotation(nominal)
+    )
+
+
+def launch_update_episode_end(*, scene, target_distance, grasp_now, grasped, params, episode_length, success,
+                              outcome) -> None:  # fmt: skip
+    """Launch :func:`update_episode_end` on the state and contact sums of a ``HandoverScene``."""
+    wp.launch(
+        update_episode_end,
+        dim=outcome.shape[0],
+        inputs=[scene.state.body_q, scene.state.body_qd, scene.state.joint_q, target_distance, grasp_now, grasped,
+                scene.giver_object_force, scene.receiver_ground_force, params, episode_length],
+        outputs=[success, outcome],
+        device=outcome.device,
+    )
+
+
+def launch_record_episode_end(*, outcome, terms, grasped, hand_distance, target_distance, overflow_count, params,
+                              reward, episode, dones, time_outs, reset_mask, log_sum, log_count) -> None:  # fmt: skip
+    """Launch :func:`record_episode_end`; ``episode`` holds the per-world episode sums (``EpisodeState``)."""
+    wp.launch(
+        record_episode_end,
+        dim=outcome.shape[0],
+        inputs=[outcome, terms, grasped, hand_distance, target_distance, overflow_count, params, reward,
+                episode.terms, episode.grasp_step, episode.length],
+        outputs=[dones, time_outs, reset_mask, log_sum, log_count],
+        device=outcome.device,
+    )
+
+
+def launch_prepare_reset(*, reset_mask, seed, home_q, home_target_q, bank, giver_arm_coords, object_coords,
+                         linear_speed, angular_speed, params, episode, reset_joint_q, reset_target_q,
+                         giver) -> None:  # fmt: skip
+    """Launch :func:`prepare_reset`: bank draws into the scene's reset buffers and the giver motion state."""
+    wp.launch(
+        prepare_reset,
+        dim=reset_mask.shape[0],
+        inputs=[reset_mask, seed, home_q, home_target_q, bank.arm_q, bank.object_q, bank.offset, giver_arm_coords,
+                object_coords, linear_speed, angular_speed, params, episode.count],
+        outputs=[reset_joint_q, reset_target_q, episode.bank_index, giver.offset, giver.velocity],
+        device=reset_mask.device,
+    )
+
+
+def launch_move_giver_target(*, nominal, position_range, rotation_range, angular_speed, dt, giver) -> None:
+    """Launch :func:`move_giver_target` on the giver motion state (``GiverMotion``)."""
+    wp.launch(
+        move_giver_target,
+        dim=giver.target.shape[0],
+        inputs=[nominal, position_range, rotation_range, angular_speed, dt, giver.offset, giver.velocity],
+        outputs=[giver.target],
+        device=giver.target.device,
+    )

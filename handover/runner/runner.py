@@ -1,0 +1,202 @@
+"""RSL-RL 6.1.0's ``OnPolicyRunner`` with safe checkpoints, a time budget and one console line per iteration."""
+
+from __future__ import annotations
+
+import contextlib
+import datetime
+import io
+import logging
+import os
+import statistics
+import time
+from pathlib import Path
+from typing import Any
+
+import torch
+import torch.distributed as dist
+from rsl_rl.env import VecEnv
+from rsl_rl.runners import OnPolicyRunner
+from rsl_rl.utils.logger import Logger
+
+from handover.runner.checkpoints import (
+    check_state_shapes,
+    checkpoint_name,
+    read_checkpoint,
+    rng_state,
+    set_rng_state,
+    write_checkpoint,
+)
+from handover.runner.distributed import Rank, broadcast_flag
+
+log = logging.getLogger(__name__)
+
+SUCCESS_LOG_KEY = "/episode/success"
+"""The env's ``extras["log"]`` key shown as "success" in the progress line (success rate of ended episodes)."""
+
+
+class TimeBudgetExhausted(Exception):
+    """Raised after logging the iteration that passed the wall-clock budget, to leave RSL-RL's loop."""
+
+
+class ProgressLogger(Logger):
+    """RSL-RL's logger printing one line per iteration instead of its block, and checking the budget.
+
+    The metrics that go to the log writer (MCAP) are unchanged. Under torchrun only rank 0 has a
+    writer and prints; the budget is checked on every rank, by rank 0's clock.
+
+    Args:
+        deadline: ``time.monotonic()`` after which the run stops at the end of an iteration, or None.
+        **kwargs: :class:`rsl_rl.utils.logger.Logger`'s arguments.
+    """
+
+    def __init__(self, *, deadline: float | None, **kwargs: Any) -> None:
+        super().__init__(**kwargs)
+        self.deadline = deadline
+        self.is_distributed = kwargs["is_distributed"]  # Logger keeps only disable_logs
+
+    def log(self, it: int, start_it: int, total_it: int, collect_time: float, learn_time: float, **kwargs: Any) -> None:
+        success = self._mean_env_log(SUCCESS_LOG_KEY)  # before super() clears the env logs
+        with contextlib.redirect_stdout(io.StringIO()):  # RSL-RL's 30-line block
+            super().log(it, start_it, total_it, collect_time, learn_time, **kwargs)
+        if self.writer is not None:
+            self._print_progress(it, start_it, total_it, collect_time + learn_time, success)
+        if it < total_it - 1 and self._budget_used_up():
+            raise TimeBudgetExhausted(f"time budget used up after iteration {it}")
+
+    def _print_progress(
+        self, it: int, start_it: int, total_it: int, iteration_time: float, success: float | None
+    ) -> None:
+        collection_size = self.cfg["num_steps_per_env"] * self.num_envs * self.gpu_world_size
+        returns = self.step_buffers.get("Training/mean_reward")
+        eta = self.tot_time / (it + 1 - start_it) * (total_it - it - 1)
+        if self.deadline is not None:
+            eta = min(eta, max(self.deadline - time.monotonic(), 0.0))
+        log.info(
+            "it %d/%d | %d env steps | %.0f steps/s | return %s | success %s | ETA %s",
+            it,
+            total_it - 1,
+            (it + 1) * collection_size,
+            collection_size / iteration_time,
+            f"{statistics.mean(returns):.3g}" if returns else "-",
+            f"{success:.3f}" if success is not None else "-",
+            datetime.timedelta(seconds=round(eta)),
+        )
+
+    def _budget_used_up(self) -> bool:
+        """Whether the deadline has passed; all ranks must stop after the same iteration, or they deadlock."""
+        if self.deadline is None:
+            return False
+        used_up = time.monotonic() > self.deadline
+        return broadcast_flag(used_up, self.device) if self.is_distributed else used_up
+
+    def _mean_env_log(self, name: str) -> float | None:
+        """Mean of this iteration's env log values of key ``name``, or None if the env logged none."""
+        values = [
+            torch.as_tensor(step_log[name], dtype=torch.float).flatten().cpu()
+            for step_log in self.ep_extras
+            if name in step_log
+        ]
+        return torch.cat(values).mean().item() if values else None
+
+
+class HandoverRunner(OnPolicyRunner):
+    """``OnPolicyRunner`` whose checkpoints hold RNG states, never overwrite and load weights-only.
+
+    Under torchrun, build it inside :func:`handover.runner.distributed.process_group`.
+
+    Args:
+        env: The vectorised env.
+        train_cfg: RSL-RL's runner config (a fresh plain dict: the runner mutates it).
+        log_dir: Run directory for checkpoints and metrics; None on the ranks other than 0, which
+            then write nothing.
+        device: Torch device of the policy.
+        deadline: ``time.monotonic()`` after which training stops at the end of an iteration, with
+            a checkpoint of that iteration, or None for no budget.
+    """
+
+    def __init__(
+        self, env: VecEnv, train_cfg: dict, log_dir: str | Path | None, device: str, *, deadline: float | None = None
+    ) -> None:
+        log_dir = None if log_dir is None else str(log_dir)
+        super().__init__(env, train_cfg, log_dir=log_dir, device=device)
+        self.logger = ProgressLogger(
+            deadline=deadline,
+            log_dir=log_dir,
+            cfg=self.cfg,
+            env_cfg=env.cfg,
+            num_envs=env.num_envs,
+            is_distributed=self.is_distributed,
+            gpu_world_size=self.gpu_world_size,
+            gpu_global_rank=self.gpu_global_rank,
+            device=device,
+        )
+        self._saved: dict[str, int | None] = {}  # real path -> iteration this runner saved there
+
+    def _configure_multi_gpu(self) -> None:
+        """RSL-RL's distributed setup without its CUDA-only parts, so that gloo on CPU works too.
+
+        RSL-RL 6.1.0 starts an NCCL process group here and refuses any device but
+        ``cuda:LOCAL_RANK``. ``handover.train`` sets the devices (``settle_rank``) and joins the
+        group (``process_group``: NCCL or gloo) itself; this sets the same attributes and
+        ``cfg["multi_gpu"]`` as RSL-RL.
+        """
+        rank = Rank.from_env()
+        self.gpu_world_size, self.gpu_global_rank, self.gpu_local_rank = rank.world_size, rank.rank, rank.local_rank
+        self.is_distributed = rank.is_distributed
+        self.cfg["multi_gpu"] = None
+        if rank.is_distributed:
+            if not dist.is_initialized():
+                raise RuntimeError("WORLD_SIZE > 1: build the runner inside handover.runner.process_group")
+            self.cfg["multi_gpu"] = {
+                "global_rank": rank.rank,
+                "local_rank": rank.local_rank,
+                "world_size": rank.world_size,
+            }
+
+    def learn(self, num_learning_iterations: int, init_at_random_ep_len: bool = False) -> None:
+        """Run RSL-RL's loop; when the time budget runs out, save the last iteration and return."""
+        try:
+            super().learn(num_learning_iterations, init_at_random_ep_len)
+        except TimeBudgetExhausted as stop:
+            log.info("%s: stopping", stop)
+            if self.logger.writer is not None:  # rank 0 only, as RSL-RL's own saves
+                self.save(str(Path(self.logger.log_dir) / checkpoint_name(self.current_learning_iteration)))
+
+    def save(self, path: str, infos: dict | None = None) -> None:
+        """Write the checkpoint with the RNG states in ``infos["rng"]``; refuse an existing file.
+
+        RSL-RL saves the last iteration a second time when it is also a periodic one; that repeat
+        is skipped.
+        """
+        key = os.path.realpath(path)
+        if key in self._saved and self._saved[key] == self.current_learning_iteration:
+            return
+        data = self.alg.save()
+        data["iter"] = self.current_learning_iteration
+        data["infos"] = {**(infos or {}), "rng": rng_state()}
+        write_checkpoint(data, path)
+        self._saved[key] = self.current_learning_iteration
+        self.logger.save_model(path, self.current_learning_iteration)  # type: ignore[arg-type]
+
+    def load(
+        self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None
+    ) -> dict:
+        """Restore model, optimiser, normaliser, iteration and RNG states from a checkpoint.
+
+        Unlike ``OnPolicyRunner.load`` the file is read with ``weights_only=True``, by default onto
+        the CPU (``load_state_dict`` copies the tensors to the model's and optimiser's device).
+        Under torchrun only rank 0 restores the RNG states (they are rank 0's); the other ranks keep
+        their ``seed + rank`` ones, or all ranks would draw the same action noise.
+
+        Raises:
+            CheckpointMismatchError: The checkpoint's tensors do not fit the configured model.
+        """
+        loaded = read_checkpoint(path, map_location=map_location or "cpu")
+        check_state_shapes("actor", loaded["actor_state_dict"], self.alg.get_policy())
+        check_state_shapes("critic", loaded["critic_state_dict"], self.alg._raw_critic)  # not torch.compile's wrapper
+        if self.alg.load(loaded, load_cfg, strict):
+            self.current_learning_iteration = loaded["iter"]
+        infos = loaded["infos"] or {}
+        if "rng" in infos and self.gpu_global_rank == 0:
+            set_rng_state(infos["rng"])
+        return infos

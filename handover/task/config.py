@@ -1,0 +1,157 @@
+"""Typed settings of the handover env, mirroring ``conf/task/*.yaml`` and ``conf/perturbation/*.yaml``.
+
+:func:`env_config` turns the composed app config (a plain dict or an OmegaConf node with the groups
+``sim``, ``scene``, ``object``, ``reward``, ``perturbation``, ``task``) into one :class:`EnvConfig`;
+unknown keys and out-of-range values fail here, before any simulation is built.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from handover.assets.robots import HAND_JOINTS
+from handover.kernels import RewardConfig
+from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict
+
+PERTURBATIONS = ("none", "moving_giver")
+
+
+@dataclass(kw_only=True)
+class TaskConfig:
+    """Actions, observations, frames, episode end and resets (TASK.md §2-§5, §9); see docs/task.md."""
+
+    episode_length: int = 275
+    """Policy steps per episode."""
+    action_gain: float = 1.0
+    """Actions are multiplied by this, then clipped to [-1, 1]."""
+    tool_translation_step: float = 0.02
+    """Tool translation per unit action [m], tool frame."""
+    tool_rotation_step_deg: float = 8.5
+    """Tool rotation per unit action [deg], Euler XYZ in the tool frame."""
+    ik_damping: float = 0.01
+    """Lambda of the damped-least-squares IK step."""
+    synergy_step: float = 0.075
+    """Hand joint increment per unit synergy action [rad], times each joint's gain."""
+    synergies: tuple[dict[str, float], ...] = ()
+    """Three synergies: per-joint gains by hand joint name; also the observation groups."""
+    hand_fixed_q: dict[str, float] = field(default_factory=dict)
+    """Hand joints held at these angles [rad] whatever the action."""
+    synergy_obs_rounding: float = 0.1
+    """Joint angles are rounded to this [rad] before the synergy means; 0 disables."""
+    critic_obs: bool = False
+    """Also return the privileged ``critic`` observation group."""
+    grasp_frame_quat: tuple[float, float, float, float] = (0.70710678, 0.0, 0.0, 0.70710678)
+    """Grasp frame orientation in the object frame (x, y, z, w)."""
+    hand_frame_offset: tuple[float, float, float] = (0.031, 0.0, -0.0356)
+    """Back frame to hand frame [m], in the tool frame."""
+    drop_height: float = 0.25
+    tool_min_height: float = 0.1
+    tool_max_speed: float = 10.0
+    success_distance: float = 0.05
+    giver_release_force: float = 0.0
+    success_counts_as_timeout: bool = False
+    giver_position_range: tuple[float, float, float] = (0.15, 0.15, 0.15)
+    """Half-widths of the giver palm position box [m], world axes."""
+    giver_rotation_range: tuple[float, float, float] = (0.3, 0.6, 0.3)
+    """Half-widths of the roll, pitch, yaw box [rad] (extrinsic XYZ about world axes)."""
+    bank_size: int = 4096
+    bank_ik_seeds: int = 2
+    bank_ik_noise: float = 0.3
+    bank_ik_iterations: int = 30
+    bank_position_tolerance: float = 0.001
+    bank_rotation_tolerance: float = 0.01
+    log_interval: int | None = None
+    """Steps between host reads of the episode statistics; None: resolved by :func:`env_config`."""
+
+    def __post_init__(self) -> None:
+        if len(self.synergies) != 3:
+            raise ValueError(f"task.synergies needs 3 synergies, got {len(self.synergies)}")
+        for name in [n for s in self.synergies for n in s] + list(self.hand_fixed_q):
+            if name not in HAND_JOINTS:
+                raise ValueError(f"task: unknown hand joint {name!r}; allowed: {', '.join(HAND_JOINTS)}")
+        moved = {n for s in self.synergies for n in s}
+        if moved & set(self.hand_fixed_q):
+            raise ValueError(f"task: joints {sorted(moved & set(self.hand_fixed_q))} are both fixed and moved")
+        for name in ("episode_length", "bank_size", "bank_ik_seeds", "bank_ik_iterations"):
+            if not isinstance(getattr(self, name), int) or getattr(self, name) < 1:
+                raise ValueError(f"task.{name} must be a positive integer, got {getattr(self, name)!r}")
+        if self.log_interval is not None and (not isinstance(self.log_interval, int) or self.log_interval < 1):
+            raise ValueError(f"task.log_interval must be null or a positive integer, got {self.log_interval!r}")
+        if not math.isclose(math.hypot(*self.grasp_frame_quat), 1.0, abs_tol=1e-4):
+            raise ValueError(f"task.grasp_frame_quat must be a unit quaternion, got {self.grasp_frame_quat}")
+
+    @property
+    def tool_rotation_step(self) -> float:
+        """Tool rotation per unit action [rad]."""
+        return math.radians(self.tool_rotation_step_deg)
+
+
+@dataclass(kw_only=True)
+class PerturbationConfig:
+    """TASK.md §8: ``none`` or ``moving_giver`` (giver palm drifts inside the reset box)."""
+
+    name: str = "none"
+    linear_speed: float = 0.0
+    """Giver palm speed [m/s]."""
+    angular_speed: float = 0.0
+    """Giver palm angular speed [rad/s]."""
+    ik_damping: float = 0.05
+    """Lambda of the giver's per-step DLS IK (larger than the receiver's: the box reaches the edge
+    of the UR5e's workspace, where a small lambda lets the arm jump)."""
+
+    def __post_init__(self) -> None:
+        if self.name not in PERTURBATIONS:
+            raise ValueError(f"perturbation.name={self.name!r}; allowed: {', '.join(PERTURBATIONS)}")
+
+
+@dataclass(kw_only=True)
+class EnvConfig:
+    """Everything :class:`handover.task.HandoverEnv` is built from."""
+
+    sim: SimConfig
+    scene: SceneConfig
+    object: ObjectConfig
+    reward: RewardConfig
+    task: TaskConfig
+    perturbation: PerturbationConfig
+    seed: int = 0
+    """Seeds the reset bank and the per-world reset draws."""
+
+
+def _plain(cfg: Any) -> dict:
+    """A plain nested dict from a dict or an OmegaConf node (interpolations resolved)."""
+    if isinstance(cfg, dict):
+        return cfg
+    from omegaconf import OmegaConf
+
+    return OmegaConf.to_container(cfg, resolve=True)  # type: ignore[return-value]
+
+
+def env_config(cfg: Any) -> EnvConfig:
+    """Build an :class:`EnvConfig` from the composed app config (groups as in ``conf/``).
+
+    ``seed`` comes from the top-level ``seed`` key (default 0). A null ``task.log_interval`` becomes
+    ``agent.num_steps_per_env`` when the config has an agent, else 1.
+    """
+    values = _plain(cfg)
+    missing = [g for g in ("sim", "scene", "object", "reward", "perturbation", "task") if g not in values]
+    if missing:
+        raise ValueError(f"env config lacks the groups {missing}")
+    task_values = dict(values["task"])
+    if "synergies" in task_values:
+        task_values["synergies"] = tuple(dict(s) for s in task_values["synergies"])
+    task = from_dict(TaskConfig, task_values)
+    if task.log_interval is None:
+        agent = values.get("agent") or {}
+        task.log_interval = int(agent.get("num_steps_per_env", 1))
+    return EnvConfig(
+        sim=from_dict(SimConfig, values["sim"]),
+        scene=from_dict(SceneConfig, values["scene"]),
+        object=from_dict(ObjectConfig, values["object"]),
+        reward=RewardConfig.from_dict(values["reward"]),
+        task=task,
+        perturbation=from_dict(PerturbationConfig, values["perturbation"]),
+        seed=int(values.get("seed", 0) or 0),
+    )

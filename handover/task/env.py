@@ -1,0 +1,361 @@
+"""The handover task as an RSL-RL 6.1 ``VecEnv``: receiver actions, reward, episode end, resets.
+
+One :meth:`HandoverEnv.step` is one device program: actions to joint targets (tool IK, synergies,
+giver hand, moving giver), the physics substeps, frames, contacts, reward, episode end, statistics,
+the masked reset of ended worlds and the observations. With ``sim.use_graph`` it is captured once
+as a single (CUDA) graph and replayed; torch only copies the actions in and the outputs out, and the
+host reads the episode statistics every ``task.log_interval`` steps. Details: docs/task.md.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import newton
+import numpy as np
+import torch
+import warp as wp
+from rsl_rl.env import VecEnv
+from tensordict import TensorDict
+
+from handover.assets import FINGER_BASE_LINKS, HAND_JOINTS, SENSOR_LINKS
+from handover.kernels import (
+    REWARD_TERM_NAMES,
+    contact_layout,
+    create_reward_state,
+    distance_params_from_config,
+    launch_aggregate_contacts,
+    launch_apply_dls_step,
+    launch_compute_arm_jacobian,
+    launch_compute_handover_reward,
+    launch_compute_reward_distances,
+    launch_reset_reward_state,
+    reward_params_from_config,
+)
+from handover.sim.scene import HandoverScene, RobotLayout
+from handover.kernels import episode as ek
+from handover.kernels import task_frames as fk
+from handover.task.buffers import EpisodeState, GiverMotion, HandTables, TaskFrames
+from handover.task.config import EnvConfig
+from handover.task.giver_poses import build_giver_pose_bank
+
+log = logging.getLogger(__name__)
+
+ACTION_DIM = 9
+POLICY_OBS_DIM = 17
+SENSOR_CLASSES = tuple(
+    "palm" if link == "palm" else "thumb" if link.startswith("th") else
+    {"proximal": "proximal", "medial": "medial", "distal": "fingertip", "tip": "fingertip"}.get(link[3:], "other")
+    for link in SENSOR_LINKS
+)  # fmt: skip
+"""Contact-weight class of each receiver sensor link (TASK.md §6): finger bases are ``other``."""
+
+
+class HandoverEnv(VecEnv):
+    """N worlds of the handover task on one Warp device; see the module docstring."""
+
+    def __init__(self, cfg: EnvConfig):
+        self.cfg = cfg
+        self.scene = scene = HandoverScene(cfg.sim, cfg.scene, cfg.object)
+        n = self.num_envs = scene.num_envs
+        self.num_actions = ACTION_DIM
+        self.max_episode_length = cfg.task.episode_length
+        self.device = str(wp.device_to_torch(scene.device))
+        dev = scene.device
+        self.bank = build_giver_pose_bank(scene, cfg.task, cfg.seed)
+        self._params = self._task_params()
+        self._hand = HandTables.build(scene, cfg.task)
+        self._receiver_arm = self._arm_tables(scene.receiver, cfg.task.ik_damping)
+        self._giver_arm = self._arm_tables(scene.giver, cfg.perturbation.ik_damping)
+        self._knuckles = {r: wp.array([layout.link_bodies[k] for k in FINGER_BASE_LINKS], dtype=wp.int32, device=dev)
+                          for r, layout in (("receiver", scene.receiver), ("giver", scene.giver))}  # fmt: skip
+        home_q = scene.home_joint_q()
+        self._home_q = wp.array(home_q.astype(np.float32), device=dev)
+        self._home_target_q = wp.array(scene.home_target_q(home_q).astype(np.float32), device=dev)
+        open_q = [cfg.scene.receiver_hand_open_q.get(name, 0.0) for name in HAND_JOINTS]
+        limits = (scene.model.joint_limit_lower, scene.model.joint_limit_upper)
+        lo, hi = (a.numpy()[scene.giver.hand_dofs] for a in limits)
+        self._giver_open_q = wp.array(np.clip(open_q, lo, hi).astype(np.float32), device=dev)
+        self._giver_hand_coords = wp.array(scene.giver.hand_coords.astype(np.int32), device=dev)
+        self._giver_arm_coords = wp.array(scene.giver.arm_coords.astype(np.int32), device=dev)
+        self._object_coords = wp.array(scene.object_coords.astype(np.int32), device=dev)
+        self._grasp_in_object = wp.transform(wp.vec3(0.0, 0.0, cfg.object.grasp_offset),
+                                             wp.normalize(wp.quat(*cfg.task.grasp_frame_quat)))  # fmt: skip
+        self._hand_frame_offset = wp.vec3(*cfg.task.hand_frame_offset)
+
+        self._distance_params = distance_params_from_config(cfg.reward)
+        self._reward_params = reward_params_from_config(cfg.reward)
+        units, thumb = contact_layout(cfg.reward, SENSOR_CLASSES)
+        self._contact_units = wp.array(units, device=dev)
+        self._contact_thumb = wp.array(thumb, dtype=wp.bool, device=dev)
+        s = len(SENSOR_LINKS)
+        self._contact = wp.zeros((n, s), dtype=wp.bool, device=dev)
+        self._contact_sums = [wp.zeros(n, dtype=t, device=dev) for t in (wp.float32, wp.int32, wp.float32, wp.float32)]
+        self._grasp_now = wp.zeros(n, dtype=wp.bool, device=dev)
+        self._reward_state = create_reward_state(n, dev)
+        self._frames = TaskFrames.allocate(n, dev)
+        self._episode = EpisodeState.allocate(n, len(REWARD_TERM_NAMES), dev)
+        self._giver = GiverMotion.allocate(n, len(scene.giver.arm_coords), dev)
+        self._tool_target = wp.zeros(n, dtype=wp.transform, device=dev)
+        self._jacobian = wp.zeros((n, 6, len(scene.receiver.arm_coords)), dtype=wp.float32, device=dev)
+        self._actions = wp.zeros((n, ACTION_DIM), dtype=wp.float32, device=dev)
+        self._bad_actions = wp.zeros(n, dtype=wp.int32, device=dev)
+        self._reward = wp.zeros(n, dtype=wp.float32, device=dev)
+        self._terms = wp.zeros((n, len(REWARD_TERM_NAMES)), dtype=wp.float32, device=dev)
+        self._success = wp.zeros(n, dtype=wp.bool, device=dev)
+        self._outcome = wp.zeros(n, dtype=wp.int32, device=dev)
+        self._dones = wp.zeros(n, dtype=wp.int64, device=dev)
+        self._time_outs = wp.zeros(n, dtype=wp.bool, device=dev)
+        self._log_sum = wp.zeros(len(ek.EPISODE_LOG_KEYS), dtype=wp.float32, device=dev)
+        self._log_count = wp.zeros(len(ek.EPISODE_LOG_KEYS), dtype=wp.float32, device=dev)
+        self._policy_obs = wp.zeros((n, POLICY_OBS_DIM), dtype=wp.float32, device=dev)
+        critic_dim = fk.CRITIC_FIXED_COLUMNS + len(HAND_JOINTS) + s
+        self._critic_obs = wp.zeros((n, critic_dim), dtype=wp.float32, device=dev) if cfg.task.critic_obs else None
+
+        self._t = {name: wp.to_torch(a) for name, a in (
+            ("actions", self._actions), ("bad_actions", self._bad_actions), ("reward", self._reward),
+            ("dones", self._dones), ("time_outs", self._time_outs), ("log_sum", self._log_sum),
+            ("log_count", self._log_count), ("policy", self._policy_obs), ("length", self._episode.length),
+        )}  # fmt: skip
+        if self._critic_obs is not None:
+            self._t["critic"] = wp.to_torch(self._critic_obs)
+        self._graph = None
+        self._step_count = 0
+        self.reset()
+
+        def set_target() -> None:
+            # The receiver starts from the same joints every episode: its start hand frame is fixed.
+            wp.copy(self._frames.target, self._frames.hand)
+            self._evaluate_frames()
+
+        self._on_warp_stream(set_target)
+
+    # ------------------------------------------------------------------ setup
+    def _task_params(self) -> fk.TaskParams:
+        scene, t = self.scene, self.cfg.task
+        p = fk.TaskParams()
+        p.bodies_per_world, p.coords_per_world = scene.bodies_per_world, scene.coords_per_world
+        p.tool_body, p.object_body = scene.receiver.palm_body, scene.object_body
+        p.giver_palm_body = scene.giver.palm_body
+        first_arm_joint = self._joint_of_dof(scene.receiver.arm_dofs[0])
+        p.base_body = int(scene.model.joint_parent.numpy()[first_arm_joint])
+        p.action_gain = t.action_gain
+        p.translation_step, p.rotation_step = t.tool_translation_step, t.tool_rotation_step
+        p.obs_rounding, p.max_episode_length = t.synergy_obs_rounding, t.episode_length
+        p.drop_height, p.tool_min_height, p.tool_max_speed = t.drop_height, t.tool_min_height, t.tool_max_speed
+        p.success_distance, p.giver_release_force = t.success_distance, t.giver_release_force
+        p.success_counts_as_timeout = int(t.success_counts_as_timeout)
+        p.control_dt = self.cfg.sim.control_dt
+        return p
+
+    def _joint_of_dof(self, dof: int) -> int:
+        """The revolute joint owning ``dof`` (fixed joints before it share its ``joint_qd_start``)."""
+        model = self.scene.model
+        revolute = model.joint_type.numpy() == int(newton.JointType.REVOLUTE)
+        return int(np.flatnonzero((model.joint_qd_start.numpy()[: model.joint_count] == dof) & revolute)[0])
+
+    def _arm_tables(self, layout: RobotLayout, damping: float) -> dict:
+        dev = self.scene.device
+        return {
+            "damping": damping,
+            "joints": wp.array([self._joint_of_dof(d) for d in layout.arm_dofs], dtype=wp.int32, device=dev),
+            "coords": wp.array(layout.arm_coords.astype(np.int32), device=dev),
+            "tool_body": layout.palm_body,
+        }
+
+    # ------------------------------------------------------------------ device program
+    def _arm_ik(self, arm: dict, target: wp.array, jacobian: wp.array) -> None:
+        scene, st = self.scene, self.scene.state
+        launch_compute_arm_jacobian(
+            body_q=st.body_q, joint_X_c=scene.model.joint_X_c, joint_axis=scene.model.joint_axis,
+            joint_child=scene.model.joint_child, joint_qd_start=scene.model.joint_qd_start, arm_joints=arm["joints"],
+            joints_per_world=scene.model.joint_count // self.num_envs, bodies_per_world=scene.bodies_per_world,
+            tool_body=arm["tool_body"], jacobian=jacobian,
+        )  # fmt: skip
+        launch_apply_dls_step(
+            jacobian=jacobian, body_q=st.body_q, target_pose=target, bodies_per_world=scene.bodies_per_world,
+            tool_body=arm["tool_body"], joint_q=st.joint_q, arm_coords=arm["coords"],
+            coords_per_world=scene.coords_per_world, damping=arm["damping"],
+            joint_target_q=scene.control.joint_target_q,
+        )  # fmt: skip
+
+    def _evaluate_frames(self) -> None:
+        f = self._frames
+        fk.launch_compute_task_frames(
+            body_q=self.scene.state.body_q, receiver_knuckles=self._knuckles["receiver"],
+            giver_knuckles=self._knuckles["giver"], hand_frame_offset=self._hand_frame_offset,
+            grasp_in_object=self._grasp_in_object, params=self._params, frames=f,
+        )  # fmt: skip
+        launch_compute_reward_distances(
+            hand_pose=f.hand, back_pose=f.back, grasp_pose=f.grasp, target_pose=f.target,
+            params=self._distance_params, hand_distance=f.hand_distance, back_distance=f.back_distance,
+            target_distance=f.target_distance,
+        )  # fmt: skip
+
+    def _step_section(self) -> None:
+        scene, st, rs, f = self.scene, self.scene.state, self._reward_state, self._frames
+        fk.launch_apply_actions(
+            actions=self._actions, body_q=st.body_q, joint_q=st.joint_q, hand=self._hand,
+            giver_hand_coords=self._giver_hand_coords, giver_open_q=self._giver_open_q, grasped=rs.grasped,
+            params=self._params, tool_target=self._tool_target, joint_target_q=scene.control.joint_target_q,
+            bad_action_count=self._bad_actions,
+        )  # fmt: skip
+        self._arm_ik(self._receiver_arm, self._tool_target, self._jacobian)
+        pert = self.cfg.perturbation
+        if pert.name == "moving_giver":
+            ek.launch_move_giver_target(
+                nominal=self.bank.home_palm, position_range=wp.vec3(*self.cfg.task.giver_position_range),
+                rotation_range=wp.vec3(*self.cfg.task.giver_rotation_range), angular_speed=pert.angular_speed,
+                dt=self.cfg.sim.control_dt, giver=self._giver,
+            )  # fmt: skip
+            self._arm_ik(self._giver_arm, self._giver.target, self._giver.jacobian)
+        scene._simulate()
+        self._evaluate_frames()
+        launch_aggregate_contacts(
+            force=scene.receiver_sensor_force, force_threshold=self.cfg.reward.contact_force_threshold,
+            weight_units=self._contact_units, thumb_mask=self._contact_thumb,
+            grasp_threshold_units=self.cfg.reward.grasp_threshold_units, contact=self._contact,
+            weighted=self._contact_sums[0], count=self._contact_sums[1], thumb_weighted=self._contact_sums[2],
+            nonthumb_weighted=self._contact_sums[3], grasp=self._grasp_now,
+        )  # fmt: skip
+        ek.launch_update_episode_end(
+            scene=scene, target_distance=f.target_distance, grasp_now=self._grasp_now, grasped=rs.grasped,
+            params=self._params, episode_length=self._episode.length, success=self._success, outcome=self._outcome,
+        )  # fmt: skip
+        launch_compute_handover_reward(
+            hand_distance=f.hand_distance, back_distance=f.back_distance, target_distance=f.target_distance,
+            robots_distance=f.robots_distance, object_distance=f.object_distance, contact=self._contact,
+            contact_weight_units=self._contact_units, contact_thumb_mask=self._contact_thumb, success=self._success,
+            params=self._reward_params, state=rs, reward=self._reward, terms=self._terms,
+        )  # fmt: skip
+        ek.launch_record_episode_end(
+            outcome=self._outcome, terms=self._terms, grasped=rs.grasped, hand_distance=f.hand_distance,
+            target_distance=f.target_distance, overflow_count=scene.overflow_count, params=self._params,
+            reward=self._reward, episode=self._episode, dones=self._dones, time_outs=self._time_outs,
+            reset_mask=scene.reset_mask, log_sum=self._log_sum, log_count=self._log_count,
+        )  # fmt: skip
+        self._reset_section()
+
+    def _reset_section(self, *, all_worlds: bool = False) -> None:
+        """Reset the worlds of ``scene.reset_mask`` (all of them if asked), then compute observations."""
+        scene, pert = self.scene, self.cfg.perturbation
+        if all_worlds:
+            scene.reset_mask.fill_(True)
+        ek.launch_prepare_reset(
+            reset_mask=scene.reset_mask, seed=self.cfg.seed, home_q=self._home_q, home_target_q=self._home_target_q,
+            bank=self.bank, giver_arm_coords=self._giver_arm_coords, object_coords=self._object_coords,
+            linear_speed=pert.linear_speed, angular_speed=pert.angular_speed, params=self._params,
+            episode=self._episode, reset_joint_q=scene.reset_joint_q, reset_target_q=scene.reset_target_q,
+            giver=self._giver,
+        )  # fmt: skip
+        scene.reset_worlds()
+        self._evaluate_frames()
+        f = self._frames
+        launch_reset_reward_state(mask=scene.reset_mask, hand_distance=f.hand_distance, state=self._reward_state)
+        fk.launch_compute_policy_observations(frames=f, joint_q=scene.state.joint_q, hand=self._hand,
+                                              params=self._params, obs=self._policy_obs)  # fmt: skip
+        if self._critic_obs is not None:
+            fk.launch_compute_critic_observations(
+                body_q=scene.state.body_q, body_qd=scene.state.body_qd, joint_q=scene.state.joint_q, hand=self._hand,
+                frames=f, contact=self._contact, reset_mask=scene.reset_mask, phase=self._reward_state.phase,
+                grasped=self._reward_state.grasped, hand_distance=f.hand_distance,
+                target_distance=f.target_distance, episode_length=self._episode.length, params=self._params,
+                obs=self._critic_obs,
+            )  # fmt: skip
+
+    def _on_warp_stream(self, work) -> None:
+        """Run ``work`` (Warp launches) ordered after torch's pending work and before torch's next."""
+        dev = self.scene.device
+        if not dev.is_cuda:
+            work()
+            return
+        torch_stream = wp.stream_from_torch(torch.cuda.current_stream(dev.ordinal))
+        wp.get_stream(dev).wait_stream(torch_stream)  # events only: no host synchronisation
+        work()
+        torch_stream.wait_stream(wp.get_stream(dev))
+
+    def _launch_step(self) -> None:
+        if not self.cfg.sim.use_graph:
+            self._step_section()
+            return
+        if self._graph is None:
+            with wp.ScopedCapture(device=self.scene.device) as capture:
+                self._step_section()
+            self._graph = capture.graph
+        wp.capture_launch(self._graph)
+
+    # ------------------------------------------------------------------ VecEnv
+    @property
+    def episode_length_buf(self) -> torch.Tensor:
+        """Steps taken in each world's current episode, int64, shape (num_envs,); assignable."""
+        return self._t["length"]
+
+    @episode_length_buf.setter
+    def episode_length_buf(self, value: torch.Tensor) -> None:
+        # The captured step reads this buffer: copy into it, never rebind it.
+        self._t["length"].copy_(value)
+
+    def get_observations(self) -> TensorDict:
+        """Fresh copies of the observation groups: ``policy`` (N, 17) and, if configured, ``critic``."""
+        groups = {"policy": self._t["policy"].clone()}
+        if "critic" in self._t:
+            groups["critic"] = self._t["critic"].clone()
+        return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        """Apply ``actions`` (num_envs, 9) for one policy step; see :class:`rsl_rl.env.VecEnv`.
+
+        Returns observations after the reset of the worlds that ended, rewards (N,), dones (N,) int64 and
+        extras with ``time_outs`` (N,) bool and, every ``task.log_interval`` steps, ``log``.
+
+        Raises:
+            ValueError: on a wrong shape, or (at the next read) on non-finite actions.
+        """
+        expected = f"a torch.Tensor of shape (num_envs, {ACTION_DIM}) = ({self.num_envs}, {ACTION_DIM})"
+        if not isinstance(actions, torch.Tensor):
+            raise ValueError(f"actions must be {expected}, got {type(actions).__name__}")
+        if tuple(actions.shape) != (self.num_envs, ACTION_DIM):
+            raise ValueError(f"actions must be {expected}, got {tuple(actions.shape)}")
+        if not actions.is_floating_point():
+            raise ValueError(f"actions must be floating point, got {actions.dtype}")
+        self._t["actions"].copy_(actions)
+        self._on_warp_stream(self._launch_step)
+        self._step_count += 1
+        extras: dict = {"time_outs": self._t["time_outs"].clone()}
+        if self._step_count % self.cfg.task.log_interval == 0:
+            extras["log"] = self._read_log()
+        return self.get_observations(), self._t["reward"].clone(), self._t["dones"].clone(), extras
+
+    def reset(self) -> TensorDict:
+        """Start a new episode in every world; returns the observations."""
+        def work() -> None:
+            for array in (self._episode.length, self._bad_actions, self._episode.terms):
+                array.zero_()
+            self._episode.grasp_step.fill_(-1)
+            self._reset_section(all_worlds=True)
+
+        self._on_warp_stream(work)
+        return self.get_observations()
+
+    def _read_log(self) -> dict[str, float]:
+        """Host read (one sync): raise on non-finite actions, else the mean statistics since the last read."""
+        bad = torch.nonzero(self._t["bad_actions"]).flatten().tolist()
+        if bad:
+            self._t["bad_actions"].zero_()
+            raise ValueError(f"non-finite actions (NaN or Inf) for worlds {bad} within the last "
+                             f"{self.cfg.task.log_interval} step(s); they were applied as zero")  # fmt: skip
+        sums, counts = torch.stack([self._t["log_sum"], self._t["log_count"]]).cpu().numpy()  # a copy
+        self._t["log_sum"].zero_()
+        self._t["log_count"].zero_()
+        return {key: float(s / c) for key, s, c in zip(ek.EPISODE_LOG_KEYS, sums, counts, strict=True) if c > 0}
+
+    # ------------------------------------------------------------------ inspection
+    def task_views(self) -> dict[str, torch.Tensor]:
+        """Zero-copy torch views of the task state (base frame poses as (p, q xyzw)), for tools and tests."""
+        f, rs = self._frames, self._reward_state
+        arrays = {"tool": f.tool, "hand": f.hand, "grasp": f.grasp, "giver": f.giver, "target": f.target,
+                  "hand_distance": f.hand_distance, "target_distance": f.target_distance, "grasped": rs.grasped,
+                  "phase": rs.phase, "outcome": self._outcome, "giver_target": self._giver.target,
+                  "bank_index": self._episode.bank_index, "episode_count": self._episode.count,
+                  "contact": self._contact}  # fmt: skip
+        return {name: wp.to_torch(a) for name, a in arrays.items()}

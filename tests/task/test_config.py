@@ -1,0 +1,41 @@
+"""Env config errors name the offending key before anything is built."""
+
+from __future__ import annotations
+
+import pytest
+
+from ._helpers import env_cfg
+
+
+def test_defaults_mirror_the_yaml():
+    from handover.task import TaskConfig, env_config
+
+    cfg = env_config(env_cfg())
+    assert cfg.task.log_interval == 1  # no agent config: read every step
+    assert cfg.task.tool_rotation_step == pytest.approx(8.5 * 3.141592653589793 / 180)
+    assert [set(s) for s in cfg.task.synergies] == [{"thj0", "ffj1", "mfj1", "rfj1"}, {"ffj2", "mfj2", "rfj2", "thj2"},
+                                                    {"ffj3", "mfj3", "rfj3", "thj3"}]  # fmt: skip
+    with_agent = env_config({**env_cfg(), "agent": {"num_steps_per_env": 24}})
+    assert with_agent.task.log_interval == 24
+    assert TaskConfig.__dataclass_fields__.keys() >= set(env_cfg()["task"])
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (lambda c: c["task"].update(bogus=1), r"unknown TaskConfig keys \['bogus'\]"),
+        (lambda c: c["task"]["synergies"][0].update(thumb=0.1), "unknown hand joint 'thumb'"),
+        (lambda c: c["task"]["hand_fixed_q"].update(ffj1=0.0), r"\['ffj1'\] are both fixed and moved"),
+        (lambda c: c["task"].update(grasp_frame_quat=[1.0, 1.0, 0.0, 0.0]), "unit quaternion"),
+        (lambda c: c["task"].update(log_interval=0), "log_interval must be null or a positive integer"),
+        (lambda c: c["perturbation"].update(name="shaking"), "allowed: none, moving_giver"),
+        (lambda c: c.pop("reward"), r"lacks the groups \['reward'\]"),
+    ],
+)
+def test_bad_config_fails_clearly(edit, message):
+    from handover.task import env_config
+
+    cfg = env_cfg()
+    edit(cfg)
+    with pytest.raises(ValueError, match=message):
+        env_config(cfg)

@@ -1,0 +1,158 @@
+"""HandoverEnv on Warp's CPU device: the RSL-RL VecEnv contract, holding still, resets, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from tensordict import TensorDict
+
+from ._helpers import env_cfg
+
+WORLDS = 4
+
+
+@pytest.fixture(scope="module")
+def env():
+    from handover.task import make_env
+
+    return make_env(env_cfg(num_envs=WORLDS))
+
+
+def _zeros(env) -> torch.Tensor:
+    return torch.zeros(env.num_envs, env.num_actions)
+
+
+def test_vecenv_contract(env, rng):
+    from rsl_rl.env import VecEnv
+
+    assert isinstance(env, VecEnv)
+    assert (env.num_envs, env.num_actions, env.max_episode_length, env.device) == (WORLDS, 9, 275, "cpu")
+    first = env.reset()
+    assert isinstance(first, TensorDict) and list(first.keys()) == ["policy"]
+    policy = first["policy"].clone()
+    assert policy.shape == (WORLDS, 17) and policy.dtype == torch.float32
+    for quat in (policy[:, 3:7], policy[:, 10:14]):  # (w, x, y, z), w >= 0
+        torch.testing.assert_close(quat.norm(dim=1), torch.ones(WORLDS))
+        assert (quat[:, 0] >= 0).all()
+    # Joints rounded to 0.1 rad, four per synergy: the means are multiples of 0.025 rad.
+    means = policy[:, 14:].numpy() / 0.025
+    np.testing.assert_allclose(means, np.round(means), atol=1e-4)
+
+    actions = torch.as_tensor(rng.uniform(-0.3, 0.3, (WORLDS, 9)), dtype=torch.float32)
+    obs, rewards, dones, extras = env.step(actions)
+    assert obs["policy"].shape == (WORLDS, 17) and rewards.shape == (WORLDS,) and rewards.dtype == torch.float32
+    assert dones.shape == (WORLDS,) and dones.dtype == torch.int64 and not dones.any()
+    assert extras["time_outs"].shape == (WORLDS,) and extras["time_outs"].dtype == torch.bool
+    assert isinstance(extras["log"], dict)  # log_interval 1 without an agent config
+    assert env.episode_length_buf.tolist() == [1] * WORLDS and env.episode_length_buf.dtype == torch.int64
+    # Returned tensors are copies: the next step leaves them alone (rsl_rl keeps them until stored).
+    kept = obs["policy"].clone()
+    env.step(actions)
+    assert torch.equal(obs["policy"], kept) and not torch.equal(first["policy"], kept)
+    assert first["policy"].equal(policy)
+    torch.testing.assert_close(env.get_observations()["policy"], env.get_observations()["policy"])
+
+
+def test_time_out_resets_only_that_world(env):
+    env.reset()
+    views, sim = env.task_views(), env.scene.torch_views()
+    for _ in range(3):
+        env.step(_zeros(env))
+    counts = views["episode_count"].clone()
+    before = sim["joint_q"].clone()
+    # As RSL-RL's runner does with init_at_random_ep_len: assign the buffer.
+    env.episode_length_buf = torch.tensor([0, env.max_episode_length - 1, 5, 0])
+    _, rewards, dones, extras = env.step(_zeros(env))
+    assert dones.tolist() == [0, 1, 0, 0]
+    assert extras["time_outs"].tolist() == [False, True, False, False]
+    assert env.episode_length_buf.tolist() == [1, 0, 6, 1]
+    assert (views["episode_count"] - counts).tolist() == [0, 1, 0, 0]
+    # World 1 starts over: receiver at its start pose, giver at the drawn bank pose, at rest.
+    q = sim["joint_q"][1]
+    receiver, giver = env.scene.receiver, env.scene.giver
+    np.testing.assert_allclose(q[receiver.arm_coords], env.cfg.scene.receiver_start_q, atol=1e-5)
+    np.testing.assert_allclose(q[giver.arm_coords], env.bank.arm_q.numpy()[views["bank_index"][1]], atol=1e-6)
+    assert (sim["joint_qd"][1] == 0).all()
+    others = [0, 2, 3]
+    assert (sim["joint_q"][others] - before[others]).abs().max() < 1e-2  # stepped on, not reset
+    log = extras["log"]
+    assert log["/episode/timeout"] == 1.0 and log["/episode/success"] == 0.0 and log["/episode/drop"] == 0.0
+    assert log["/episode/length"] == pytest.approx(env.max_episode_length * env.cfg.sim.control_dt)
+    for term in ("approach", "contact", "manipulation", "grasp_bonus", "success_bonus"):
+        assert f"/reward/{term}" in log
+    assert torch.isfinite(rewards).all()
+
+
+def _object_in_giver_palm(env) -> np.ndarray:
+    from scipy.spatial.transform import Rotation
+
+    body_q = env.scene.torch_views()["body_q"].numpy()
+    palm, obj = body_q[:, env.scene.giver.palm_body], body_q[:, env.scene.object_body]
+    return Rotation.from_quat(palm[:, 3:]).inv().apply(obj[:, :3] - palm[:, :3])
+
+
+def test_zero_action_holds_still_for_a_whole_episode(env):
+    env.reset()
+    views, sim = env.task_views(), env.scene.torch_views()
+    tool, in_palm = views["tool"].clone(), _object_in_giver_palm(env)
+    for step in range(1, env.max_episode_length):
+        _, _, dones, _ = env.step(_zeros(env))
+        assert not dones.any(), step
+        assert (sim["giver_object_force"] > 0).all(), step
+        assert not views["grasped"].any()
+        if step == 175:
+            settled = _object_in_giver_palm(env)
+    moved = (views["tool"][:, :3] - tool[:, :3]).norm(dim=1)
+    assert moved.max() < 2e-3, moved
+    # The grasp is calibrated at the home pose: at other bank poses the object may settle by up
+    # to a centimetre or two in the first steps, then it stays put.
+    assert np.linalg.norm(_object_in_giver_palm(env) - in_palm, axis=1).max() < 0.025
+    assert np.linalg.norm(_object_in_giver_palm(env) - settled, axis=1).max() < 1e-3
+    _, _, dones, extras = env.step(_zeros(env))
+    assert dones.tolist() == [1] * WORLDS and extras["time_outs"].all()
+    assert extras["log"]["/episode/timeout"] == 1.0 and extras["log"]["/episode/grasp"] == 0.0
+
+
+def test_bad_actions_fail_with_a_clear_message(env):
+    env.reset()
+    with pytest.raises(ValueError, match=r"shape \(num_envs, 9\) = \(4, 9\), got \(4, 8\)$"):
+        env.step(torch.zeros(WORLDS, 8))
+    with pytest.raises(ValueError, match="got ndarray"):
+        env.step(np.zeros((WORLDS, 9)))
+    with pytest.raises(ValueError, match="floating point"):
+        env.step(torch.zeros(WORLDS, 9, dtype=torch.int64))
+    actions = _zeros(env)
+    actions[2, 4] = float("nan")
+    with pytest.raises(ValueError, match=r"non-finite actions \(NaN or Inf\) for worlds \[2\]"):
+        env.step(actions)
+    obs, rewards, _, _ = env.step(_zeros(env))  # the env stays usable
+    assert torch.isfinite(obs["policy"]).all() and torch.isfinite(rewards).all()
+
+
+def test_nonfinite_world_is_reset_and_counted(env):
+    env.reset()
+    sim = env.scene.torch_views()
+    env.step(_zeros(env))
+    sim["joint_q"][2, env.scene.receiver.arm_coords[3]] = float("nan")
+    obs, rewards, dones, extras = env.step(_zeros(env))
+    assert dones.tolist() == [0, 0, 1, 0] and not extras["time_outs"].any()
+    assert extras["log"]["/episode/nonfinite_resets"] == 1.0 and "/episode/success" not in extras["log"]
+    assert torch.isfinite(rewards).all() and torch.isfinite(obs["policy"]).all()
+    obs, rewards, dones, _ = env.step(_zeros(env))
+    assert not dones.any() and torch.isfinite(sim["body_q"]).all() and torch.isfinite(obs["policy"]).all()
+
+
+def test_giver_hand_opens_from_the_step_after_the_grasp(env):
+    env.reset()
+    views, sim = env.task_views(), env.scene.torch_views()
+    giver_hand = env.scene.giver.hand_coords
+    env.step(_zeros(env))
+    closed = sim["joint_target_q"][:, giver_hand].clone()
+    views["grasped"][0] = True  # as the reward kernel sets it on the grasp step
+    env.step(_zeros(env))
+    targets = sim["joint_target_q"][:, giver_hand]
+    open_q = [env.cfg.scene.receiver_hand_open_q.get(n, 0.0) for n in ("ffj0", "ffj1")]
+    np.testing.assert_allclose(targets[0, :2], open_q, atol=1e-6)
+    assert torch.equal(targets[1:], closed[1:])
+    assert (closed[0, 1] - targets[0, 1]) > 1.0  # the index finger's flexion target dropped

@@ -1,0 +1,45 @@
+"""The scripted receiver hands the prism over, and the giver lets go only after the grasp."""
+
+from __future__ import annotations
+
+import torch
+
+from ._helpers import env_cfg
+
+WORLDS = 16
+STEPS = 600
+"""Twice the paper's 275: the drive gains cap finger closing at about 0.8 rad/s and the tool at
+about 0.4 m/s, so even a direct controller needs most of 275 steps (docs/task.md)."""
+
+
+def test_scripted_receiver_hands_the_prism_over():
+    from handover.assets import HAND_JOINTS
+    from handover.scripted import run_scripted
+    from handover.task import make_env
+
+    env = make_env(env_cfg(num_envs=WORLDS, episode_length=STEPS, bank_size=256))
+    views, sim = env.task_views(), env.scene.torch_views()
+    hand = env.scene.giver.hand_coords
+    grip = torch.tensor([env.cfg.object.giver_hand_target.get(n, 0.0) for n in HAND_JOINTS])
+    dofs = env.scene.giver.hand_dofs
+    lower, upper = (torch.as_tensor(a.numpy()[dofs]) for a in (env.scene.model.joint_limit_lower,
+                                                               env.scene.model.joint_limit_upper))  # fmt: skip
+    open_q = torch.tensor([env.cfg.scene.receiver_hand_open_q.get(n, 0.0) for n in HAND_JOINTS]).clip(lower, upper)
+    grasped_before = torch.zeros(WORLDS, dtype=torch.bool)
+    opened = []
+
+    def check_giver_hand(dones: torch.Tensor) -> None:
+        # Open from the step after the grasp; closed before it and again after a reset.
+        should_open = grasped_before & (dones == 0)
+        targets = sim["joint_target_q"][:, hand]
+        torch.testing.assert_close(targets[should_open], open_q.expand(int(should_open.sum()), -1))
+        torch.testing.assert_close(targets[~should_open], grip.expand(int((~should_open).sum()), -1))
+        opened.append(int(should_open.sum()))
+        grasped_before.copy_(views["grasped"])
+
+    rates = run_scripted(env, on_step=check_giver_hand)
+    print(f"scripted receiver, prism, {WORLDS} worlds, {STEPS} steps: {rates}")
+    assert max(opened) > 0  # the open branch was checked at all
+    # A random policy never completes a handover. Measured (seed 0, CPU): success 4/16, grasp 13/16;
+    # most failures are grasp poses out of the Gen3's reach from its base (docs/task.md).
+    assert rates["success"] >= 3 / WORLDS and rates["grasp"] >= 0.5

@@ -1,0 +1,39 @@
+"""``python -m handover.train`` with the real ``handover.task.make_env``: 2 worlds, 2 iterations on CPU."""
+
+from __future__ import annotations
+
+import pytest
+
+from handover.logging import read_metrics
+
+from ._helpers import RUNNER_CHANNELS, check_ok, checkpoint_files, run_app
+
+NUM_ENVS = 2
+NUM_STEPS_PER_ENV = 4
+
+
+@pytest.mark.slow
+def test_trains_the_handover_env(tmp_path):
+    """Two iterations with 4-step episodes: checkpoints, and metrics of every iteration."""
+    run_dir = tmp_path / "run"
+    result = check_ok(
+        run_app(
+            "sim=cpu",
+            f"num_envs={NUM_ENVS}",
+            f"agent.num_steps_per_env={NUM_STEPS_PER_ENV}",
+            "task.episode_length=4",  # episodes end within an iteration
+            "task.bank_size=64",
+            "max_iterations=2",
+            f"hydra.run.dir={run_dir}",
+            timeout=900,
+        )
+    )
+    assert checkpoint_files(run_dir) == ["model_0.pt", "model_1.pt"]
+    metrics = read_metrics(run_dir)
+    channels = RUNNER_CHANNELS | {"Training"}
+    assert channels <= set(metrics)
+    for channel in channels:
+        assert list(metrics[channel]["iteration"]) == [0, 1]
+        assert list(metrics[channel]["env_steps"]) == [8, 16]
+    assert list(metrics["Training"]["mean_episode_length"]) == [4.0, 4.0]
+    assert "it 1/1 | 16 env steps" in (run_dir / "train.log").read_text(), result.stderr[-2000:]

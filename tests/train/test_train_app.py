@@ -1,0 +1,207 @@
+"""``python -m handover.train`` end to end on the fake env: run dirs, checkpoints, resume, budget, signals."""
+
+from __future__ import annotations
+
+import random
+import signal
+import subprocess
+import time
+import warnings
+
+import numpy as np
+import pytest
+import torch
+
+from handover.logging import read_metadata, read_metrics
+from handover.runner import HandoverRunner, latest_checkpoint, read_checkpoint, runner_config, settle_sim
+from handover.runner.checkpoints import write_checkpoint
+
+from . import fake_env
+from ._helpers import (
+    FAKE_ENV,
+    METRIC_CHANNELS,
+    REPO_DIR,
+    TINY,
+    app_command,
+    app_env,
+    assert_iterations,
+    check_ok,
+    checkpoint_files,
+    compose_train,
+    run_app,
+)
+
+
+@pytest.fixture(scope="module")
+def trained_run(tmp_path_factory):
+    """A finished 3-iteration run with a checkpoint per iteration, shared by the tests below."""
+    run_dir = tmp_path_factory.mktemp("train") / "run"
+    result = check_ok(run_app(*TINY, "max_iterations=3", "save_interval=1", f"hydra.run.dir={run_dir}"))
+    return run_dir, result
+
+
+def test_run_dir_holds_config_log_metrics_and_checkpoints(trained_run):
+    """Find Hydra's config, the log with one progress line per iteration, metrics and checkpoints."""
+    run_dir, result = trained_run
+    assert (run_dir / ".hydra" / "config.yaml").is_file()
+    assert checkpoint_files(run_dir) == ["model_0.pt", "model_1.pt", "model_2.pt"]
+    log = (run_dir / "train.log").read_text()
+    assert [f"it {it}/2 | {(it + 1) * 16} env steps" in log for it in range(3)] == [True] * 3
+    assert "success 0." in log and "ETA" in log
+    assert "Learning iteration" not in result.stdout  # RSL-RL's block is replaced by the line
+
+    metrics = read_metrics(run_dir)
+    assert METRIC_CHANNELS <= set(metrics)
+    for channel in METRIC_CHANNELS:
+        assert_iterations(metrics[channel], [0, 1, 2])
+    assert {"reward/distance", "episode/success"} <= set(metrics["Episode"])
+    assert "seed: 0\n" in read_metadata(run_dir / "metrics.mcap")["config"]["yaml"]
+
+
+def test_checkpoint_loads_weights_only_with_rng_and_normaliser(trained_run):
+    """Load the last checkpoint without unpickling code; it holds the normaliser and RNG states."""
+    run_dir, _ = trained_run
+    checkpoint = read_checkpoint(latest_checkpoint(run_dir))
+    assert checkpoint["iter"] == 2
+    assert {"obs_normalizer._mean", "obs_normalizer._std"} <= set(checkpoint["actor_state_dict"])
+    assert set(checkpoint["infos"]["rng"]) == {"torch", "cuda", "numpy", "python"}
+
+
+def test_resume_continues_at_the_next_iteration_in_a_new_run_dir(trained_run, tmp_path):
+    """Resume from a run dir: iterations 3.. go to a new run dir; the old one is left as it was."""
+    old_dir, _ = trained_run
+    old_files = sorted(path.name for path in old_dir.iterdir())
+    new_dir = tmp_path / "resumed"
+    check_ok(run_app(*TINY, "max_iterations=5", "save_interval=1", f"resume={old_dir}", f"hydra.run.dir={new_dir}"))
+
+    assert checkpoint_files(new_dir) == ["model_3.pt", "model_4.pt"]
+    for channel in METRIC_CHANNELS:
+        assert_iterations(read_metrics(new_dir)[channel], [3, 4])
+    assert f"resumed from {old_dir / 'model_2.pt'} (iteration 2)" in (new_dir / "train.log").read_text()
+    assert sorted(path.name for path in old_dir.iterdir()) == old_files
+
+
+def _tiny_runner(tmp_path, *overrides: str) -> HandoverRunner:
+    cfg = compose_train(*TINY, *overrides)
+    settle_sim(cfg)
+    env = fake_env.make_env(cfg)
+    train_cfg = runner_config(cfg, env_steps_per_iteration=16, metrics_file="metrics.mcap")
+    return HandoverRunner(env, train_cfg, tmp_path, "cpu")
+
+
+def test_load_restores_optimiser_iteration_and_rng(trained_run, tmp_path):
+    """A runner loading model_1.pt has that checkpoint's optimiser, weights, iteration and RNG states."""
+    run_dir, _ = trained_run
+    checkpoint = read_checkpoint(run_dir / "model_1.pt")
+    runner = _tiny_runner(tmp_path)
+    runner.load(str(run_dir / "model_1.pt"))
+
+    assert runner.current_learning_iteration == 1
+    restored = runner.alg.optimizer.state_dict()
+    saved = checkpoint["optimizer_state_dict"]
+    assert restored["param_groups"] == saved["param_groups"]
+    assert restored["state"].keys() == saved["state"].keys()
+    for index, state in saved["state"].items():
+        for name, value in state.items():
+            torch.testing.assert_close(restored["state"][index][name], value, rtol=0, atol=0)
+    torch.testing.assert_close(runner.alg.get_policy().state_dict(), checkpoint["actor_state_dict"], rtol=0, atol=0)
+    rng = checkpoint["infos"]["rng"]
+    assert torch.equal(torch.get_rng_state(), rng["torch"])
+    np.testing.assert_array_equal(np.random.get_state(legacy=False)["state"]["key"], rng["numpy"]["key"].numpy())
+    assert random.getstate() == rng["python"]
+
+
+def test_checkpoint_of_another_observation_size_fails_clearly(trained_run, tmp_path):
+    """Resuming a 17-value checkpoint with 20 observations names the mismatching shapes."""
+    run_dir, _ = trained_run
+    result = run_app(*TINY, "+fake_env.obs_dim=20", f"resume={run_dir}", f"hydra.run.dir={tmp_path / 'run'}")
+    assert result.returncode != 0
+    assert "does not fit the configured model" in result.stderr
+    assert "actor.mlp.0.weight: checkpoint (256, 17), model (256, 20)" in result.stderr
+
+
+def test_checkpoints_are_never_overwritten(tmp_path):
+    """Writing a checkpoint over an existing file raises and leaves the file untouched."""
+    path = tmp_path / "model_0.pt"
+    write_checkpoint({"iter": 0}, path)
+    before = path.read_bytes()
+    with pytest.raises(FileExistsError, match="refusing to overwrite"):
+        write_checkpoint({"iter": 1}, path)
+    assert path.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["model_0.pt"]
+
+
+def test_time_budget_stops_cleanly_after_the_iteration_that_exceeds_it(tmp_path):
+    """With a zero budget the run ends after iteration 0 with a checkpoint and a finished file."""
+    run_dir = tmp_path / "run"
+    check_ok(run_app(*TINY, "max_iterations=50", "save_interval=100", "time_budget_s=0", f"hydra.run.dir={run_dir}"))
+    assert checkpoint_files(run_dir) == ["model_0.pt"]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a TruncatedMcapWarning would mean the file was not finished
+        assert_iterations(read_metrics(run_dir)["Loss"], [0])
+    assert "time budget used up after iteration 0" in (run_dir / "train.log").read_text()
+
+
+def test_sigterm_leaves_finished_metrics_and_an_intact_checkpoint(tmp_path):
+    """SIGTERM mid-run: exit code 143, a finished metrics file, the last checkpoint loads weights-only."""
+    run_dir = tmp_path / "run"
+    command = app_command(*TINY, "max_iterations=100000", "save_interval=1", f"hydra.run.dir={run_dir}")
+    process = subprocess.Popen(command, cwd=REPO_DIR, env=app_env(), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    try:
+        deadline = time.monotonic() + 120
+        while not (run_dir / "model_2.pt").exists() and process.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.05)
+        process.send_signal(signal.SIGTERM)
+        _, stderr = process.communicate(timeout=60)
+    finally:
+        process.kill()
+    assert process.returncode == 128 + signal.SIGTERM, stderr.decode()[-4000:]
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        iterations = read_metrics(run_dir)["Loss"]["iteration"]
+    last = latest_checkpoint(run_dir)
+    assert read_checkpoint(last)["iter"] >= 2
+    assert iterations[-1] >= read_checkpoint(last)["iter"]
+
+
+@pytest.mark.parametrize(
+    ("override", "choices"), [("reward=quat", ["dq", "euler", "matrix"]), ("object=sphere", ["cylinder", "prism"])]
+)
+def test_unknown_group_choice_fails_before_any_simulation(tmp_path, override, choices):
+    """A mistyped group value exits non-zero with Hydra's list of choices, before any run dir exists."""
+    run_dir = tmp_path / "run"
+    started = time.monotonic()
+    result = run_app(FAKE_ENV, override, f"hydra.run.dir={run_dir}", timeout=60)
+    assert result.returncode != 0
+    assert time.monotonic() - started < 20  # Hydra alone; the app would import torch and build an env
+    assert "Available options" in result.stderr
+    assert all(f"\t{choice}\n" in result.stderr for choice in choices), result.stderr
+    assert not run_dir.exists()
+
+
+def test_gpu_preset_falls_back_to_the_cpu_preset_without_cuda(monkeypatch, caplog):
+    """sim=gpu on a machine without CUDA: CPU device, the CPU preset's 4 worlds, one log line."""
+    import warp as wp
+
+    monkeypatch.setattr(wp, "is_cuda_available", lambda: False)
+    cfg = compose_train(FAKE_ENV, "sim=gpu", "num_envs=512")
+    with caplog.at_level("WARNING"):
+        settle_sim(cfg)
+    assert (cfg.sim.device, cfg.sim.num_envs, cfg.num_envs) == ("cpu", 4, 4)
+    assert [record.message for record in caplog.records] == [
+        "no CUDA device: sim.device=cuda falls back to the CPU preset (sim.device=cpu, num_envs=4)"
+    ]
+
+
+@pytest.mark.parametrize("agent", ["default", "paper"])
+def test_agent_presets_build_a_runner(tmp_path, agent):
+    """Both agent presets are valid RSL-RL 6.1.0 configs; the paper one is TASK.md §11."""
+    runner = _tiny_runner(tmp_path, f"agent={agent}")
+    assert runner.alg.num_learning_epochs == {"default": 5, "paper": 20}[agent]
+    if agent == "paper":
+        cfg = compose_train(FAKE_ENV, "agent=paper")
+        assert (cfg.num_envs, cfg.agent.num_steps_per_env, cfg.max_iterations) == (1024, 16, 36621)
+        alg = runner.alg
+        assert (alg.learning_rate, alg.schedule, alg.use_clipped_value_loss) == (1e-4, "fixed", False)
+        assert runner.alg.get_policy().mlp[1].__class__.__name__ == "Tanh"
