@@ -1,6 +1,6 @@
 """Contact sensing by role: one pass over the solver's exported contacts fills per-world force sums.
 
-Every shape gets a role (receiver sensor link, other receiver link, giver, object, ground) once at
+Every shape gets a role (receiver link, giver arm, giver hand, object, ground) once at
 build time; :func:`accumulate_contact_forces` then runs one thread per contact slot, with no host
 synchronisation, so it sits inside the captured control step.
 """
@@ -60,7 +60,7 @@ def accumulate_contact_forces(
         k = shape_sensor[s0]
         if k >= 0:
             wp.atomic_add(receiver_sensor_force, world, k, f)
-    if _is_giver(r0) and r1 == ROLE_OBJECT:
+    if r0 == ROLE_GIVER_HAND and r1 == ROLE_OBJECT:
         wp.atomic_add(giver_object_force, world, f)
     if r0 == ROLE_OBJECT and r1 == ROLE_GROUND:
         wp.atomic_add(object_ground_force, world, f)

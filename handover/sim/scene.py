@@ -107,13 +107,13 @@ class HandoverScene:
 
     # ------------------------------------------------------------------ build
     def _build_world(self) -> tuple[newton.ModelBuilder, dict[str, tuple[int, int]]]:
-        """One world: giver, receiver, object; returns it with each part's body/shape/joint spans."""
+        """One world: giver, receiver, object; returns it with each part's body span and the object's coords."""
         cfg = self.scene_cfg
         world = newton.ModelBuilder()
         newton.solvers.SolverMuJoCo.register_custom_attributes(world)
         spans: dict[str, tuple[int, int]] = {}
         for robot, base in ((GIVER, cfg.giver_base_pos), (RECEIVER, cfg.receiver_base_pos)):
-            b0, s0, j0 = world.body_count, world.shape_count, world.joint_count
+            b0 = world.body_count
             world.add_usd(
                 str(robot_usd_path(robot.name)),
                 xform=wp.transform(wp.vec3(*base), wp.quat_identity()),
@@ -121,13 +121,10 @@ class HandoverScene:
                 schema_resolvers=schema_resolvers(),
             )
             spans[robot.name] = (b0, world.body_count)
-            spans[robot.name + "_shapes"] = (s0, world.shape_count)
-            spans[robot.name + "_joints"] = (j0, world.joint_count)
         b0, s0, c0 = world.body_count, world.shape_count, world.joint_coord_count
         object_path = str(object_usd_path(self.object_cfg.name))
         world.add_usd(object_path, load_visual_shapes=False, schema_resolvers=schema_resolvers())
         spans["object"] = (b0, world.body_count)
-        spans["object_shapes"] = (s0, world.shape_count)
         spans["object_coords"] = (c0, world.joint_coord_count)
         obj = self.object_cfg
         # The layer stores the default mass; inertia scales with mass at fixed geometry.
@@ -213,6 +210,7 @@ class HandoverScene:
         self.receiver_sensor_force = wp.zeros((n, len(SENSOR_LINKS)), dtype=wp.float32, device=dev)
         """Force [N] on each receiver-hand sensor link from the object, shape (num_envs, len(SENSOR_LINKS))."""
         self.giver_object_force = wp.zeros(n, dtype=wp.float32, device=dev)
+        """Force [N] between the giver's hand links and the object, shape (num_envs,)."""
         self.object_ground_force = wp.zeros(n, dtype=wp.float32, device=dev)
         self.receiver_ground_force = wp.zeros(n, dtype=wp.float32, device=dev)
         self.receiver_giver_force = wp.zeros(n, dtype=wp.float32, device=dev)
