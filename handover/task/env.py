@@ -32,9 +32,9 @@ from handover.kernels import (
     launch_reset_reward_state,
     reward_params_from_config,
 )
-from handover.sim.scene import HandoverScene, RobotLayout
 from handover.kernels import episode as ek
 from handover.kernels import task_frames as fk
+from handover.sim.scene import HandoverScene, RobotLayout
 from handover.task.buffers import EpisodeState, GiverMotion, HandTables, TaskFrames
 from handover.task.config import EnvConfig
 from handover.task.giver_poses import build_giver_pose_bank

@@ -21,8 +21,8 @@ def _turn(q1: np.ndarray, q0: np.ndarray) -> np.ndarray:
 
 
 def test_commanded_pose_keeps_speed_and_box(rng):
-    from handover.task.buffers import GiverMotion
     from handover.kernels.episode import launch_move_giver_target
+    from handover.task.buffers import GiverMotion
 
     n, dt, steps = 256, 0.05, 400
     motion = GiverMotion.allocate(n, 6, "cpu")

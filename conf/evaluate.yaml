@@ -1,0 +1,23 @@
+# python -m handover.evaluate checkpoint=<run dir or model_<it>.pt> [object=...] [perturbation=...] [episodes=100]
+# or policy=scripted (the hand-written receiver of handover.scripted). Outcomes: docs/evaluation.md.
+# The env and agent groups must be those the checkpoint was trained with (critic_obs, network sizes).
+defaults:
+  - sim: gpu
+  - scene: default
+  - object: prism
+  - reward: dq
+  - perturbation: none
+  - task: default
+  - agent: default
+  - _self_
+
+seed: 0
+policy: checkpoint    # checkpoint | scripted
+checkpoint: null      # a run dir (its latest model_<it>.pt) or a checkpoint file; policy=checkpoint only
+episodes: 100         # one episode per world: each world's first episode is evaluated
+max_worlds: 1024      # num_envs = min(episodes, max_worlds); more episodes than worlds: refused
+device: null          # torch device of the policy; null = the env's device
+thresholds:           # anomalies of a §9 success (TASK.md §10); handover.evaluation.Thresholds
+  interpenetration_speed: 0.5  # [m/s] object speed in the giver palm frame while the giver touches it
+  snatch_speed: 1.0            # [m/s] object world speed while the giver touches it
+  contact_force: 0.0           # [N] giver-object force above which the giver touches the object

@@ -1,0 +1,109 @@
+"""The outcome classifier and the statistics on constructed episodes (TASK.md §10)."""
+
+import pytest
+import torch
+
+from handover.evaluation import (
+    EpisodeRecord,
+    EpisodeTracker,
+    Thresholds,
+    classify_episode,
+    markdown_table,
+    summarize,
+    wilson_interval,
+)
+from handover.kernels import episode as ek
+
+THRESHOLDS = Thresholds(interpenetration_speed=0.5, snatch_speed=1.0)
+SUCCESS = ek.OUTCOME_SUCCESS | ek.OUTCOME_GRASPED
+
+
+def episode(bits: int, **measured) -> EpisodeRecord:
+    return EpisodeRecord(world=0, outcome_bits=bits, length=120, **measured)
+
+
+def test_clean_handover_is_a_success():
+    # the object moved with the giver palm (slow in its frame) and was taken at a carrying speed
+    record = episode(SUCCESS, max_speed_in_giver_frame=0.05, max_speed_touching_giver=0.3)
+    assert classify_episode(record, THRESHOLDS) == "success"
+
+
+def test_object_through_the_giver_fingers_is_an_indetermination():
+    # it left the giver palm at 2 m/s while the giver still touched it, the palm itself being slow
+    record = episode(SUCCESS, max_speed_in_giver_frame=2.0, max_speed_touching_giver=0.8)
+    assert classify_episode(record, THRESHOLDS) == "indetermination"
+
+
+def test_unphysical_snatch_is_an_indetermination():
+    record = episode(SUCCESS, max_speed_in_giver_frame=0.4, max_speed_touching_giver=3.0)
+    assert classify_episode(record, THRESHOLDS) == "indetermination"
+
+
+def test_contact_buffer_overflow_is_an_indetermination():
+    assert classify_episode(episode(SUCCESS, overflow_steps=1), THRESHOLDS) == "indetermination"
+
+
+@pytest.mark.parametrize("bits", [ek.OUTCOME_DROP, ek.OUTCOME_DROP | ek.OUTCOME_GRASPED, ek.OUTCOME_TIMEOUT,
+                                  ek.OUTCOME_TOOL_LOW, ek.OUTCOME_TOOL_FAST, ek.OUTCOME_RECEIVER_GROUND,
+                                  ek.OUTCOME_NONFINITE, 0])
+def test_drop_timeout_and_other_endings_are_fails(bits):
+    # an anomaly does not turn a fail into anything else
+    assert classify_episode(episode(bits, overflow_steps=3, max_speed_touching_giver=5.0), THRESHOLDS) == "fail"
+
+
+def test_thresholds_are_strict_bounds():
+    at = episode(SUCCESS, max_speed_in_giver_frame=0.5, max_speed_touching_giver=1.0)
+    assert classify_episode(at, THRESHOLDS) == "success"
+
+
+def test_wilson_interval_known_values():
+    low, high = wilson_interval(91, 100)
+    assert low == pytest.approx(0.8377, abs=1e-4) and high == pytest.approx(0.9519, abs=1e-4)
+    assert wilson_interval(0, 4)[0] == 0.0 and wilson_interval(4, 4)[1] == 1.0
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+
+
+def test_summary_counts_percentages_and_table():
+    records = [episode(SUCCESS), episode(SUCCESS, overflow_steps=2), episode(ek.OUTCOME_DROP),
+               episode(ek.OUTCOME_TIMEOUT)]
+    summary = summarize(records, THRESHOLDS)
+    counts = {name: row["count"] for name, row in summary["outcomes"].items()}
+    assert counts == {"success": 1, "indetermination": 1, "fail": 2, "total_success": 2}
+    assert summary["outcomes"]["fail"]["percent"] == 50.0
+    assert summary["endings"] == {"success": 1, "indetermination": 1, "drop": 1, "timeout": 1}
+    assert summary["anomalies_of_successes"] == {"interpenetration": 0, "snatch": 0, "overflow": 1}
+    assert summary["thresholds"]["snatch_speed"] == 1.0
+    table = markdown_table(summary, "t")
+    assert "| total_success | 2 | 50.0 |" in table and "snatch_speed = 1.0" in table
+
+
+def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
+    from scipy.spatial.transform import Rotation
+
+    dt, n = 0.01, 3
+    tracker = EpisodeTracker(n, dt, THRESHOLDS, "cpu")
+    palm = torch.zeros(n, 7, dtype=torch.float64)
+    palm[:, 6] = 1.0
+    obj = torch.tensor([[0.1, 0.0, 0.0]] * n, dtype=torch.float64)
+    tracker.start(obj, palm)
+    # world 0 turns with the palm (held: 0.1 m/s in the world, 0 in the palm); world 1 slides through the
+    # static palm at 1 m/s; world 2 slides as fast but the giver does not touch it
+    turned = torch.tensor(Rotation.from_rotvec([0, 0, 0.1 * dt / 0.1]).as_quat())
+    palm_after, obj_after = palm.clone(), obj.clone()
+    palm_after[0, 3:] = turned
+    obj_after[0] = torch.tensor(Rotation.from_quat(turned.numpy()).apply([0.1, 0.0, 0.0]))
+    obj_after[1:, 0] += 1.0 * dt
+    live = tracker.update(0, torch.zeros(n), torch.zeros(n), obj_after, palm_after,
+                          giver_force=torch.tensor([1.0, 1.0, 0.0]), overflow_count=torch.tensor([0, 0, 2]))
+    assert live.all()
+    # then worlds 0 and 2 stay still and world 1 succeeds: its (reset) state on that step is not measured
+    ended = torch.tensor([0, 1, 0])
+    obj_after[1] = obj[1] + 5.0
+    tracker.update(1, ended, ended * SUCCESS, obj_after, palm_after, torch.ones(n), torch.tensor([0, 0, 2]))
+    records = tracker.records()
+    assert records[0].max_speed_in_giver_frame == pytest.approx(0.0, abs=1e-9)
+    assert records[0].max_speed_touching_giver == pytest.approx(0.1, rel=1e-3)
+    assert records[1].max_speed_in_giver_frame == pytest.approx(1.0) and records[1].outcome_bits == SUCCESS
+    assert records[1].length == 2 and classify_episode(records[1], THRESHOLDS) == "indetermination"
+    assert records[2].max_speed_touching_giver == 0.0 and records[2].outcome_bits == 0
+    assert records[2].overflow_steps == 2 and classify_episode(records[2], THRESHOLDS) == "fail"
