@@ -7,6 +7,7 @@ keys, so a typo in an override fails before any simulation starts.
 from __future__ import annotations
 
 import dataclasses
+import typing
 from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
@@ -117,16 +118,15 @@ def load_yaml(cls: type[T], path) -> T:
 def from_dict(cls: type[T], values: dict[str, Any] | None) -> T:
     """Build a (nested) config dataclass from a plain dict, rejecting unknown keys by name."""
     values = dict(values or {})
-    fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(values) - set(fields))
+    fields = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(values) - fields)
     if unknown:
         raise ValueError(f"unknown {cls.__name__} keys {unknown}; allowed: {sorted(fields)}")
+    hints = typing.get_type_hints(cls)
     kwargs = {}
     for name, value in values.items():
-        ftype = fields[name].type
-        sub = {"SolverConfig": SolverConfig, "DriveConfig": DriveConfig}.get(str(ftype))
-        if sub is not None and isinstance(value, dict):
-            value = from_dict(sub, value)
+        if dataclasses.is_dataclass(hints[name]) and isinstance(value, dict):
+            value = from_dict(hints[name], value)
         elif isinstance(value, list):
             value = tuple(value)
         kwargs[name] = value
