@@ -44,21 +44,10 @@ def _checkpoint_policy(cfg: DictConfig, env, device: str):
 
 def _scripted_policy(env):
     """The scripted receiver as a policy of the observations (it keeps per-world phases)."""
-    from handover.scripted import APPROACH, ScriptedReceiver, _relative
+    from handover.scripted import ScriptedPolicy
 
-    controller, task, views = ScriptedReceiver(), env.cfg.task, env.task_views()
-    hand_in_tool = _relative(views["tool"][0], views["hand"][0])
-    controller.reset(env.num_envs, env.device)
-
-    def act(obs):
-        return controller.act(obs["policy"], hand_in_tool, views["target"], translation_step=task.tool_translation_step,
-                              rotation_step=task.tool_rotation_step)  # fmt: skip
-
-    def on_dones(dones):
-        controller.phase[dones > 0] = APPROACH
-        controller.timer[dones > 0] = 0
-
-    return act, on_dones
+    policy = ScriptedPolicy(env)
+    return (lambda obs: policy(obs["policy"])), policy.restart
 
 
 def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:

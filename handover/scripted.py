@@ -103,6 +103,27 @@ def _pose_from_obs(obs: torch.Tensor) -> tuple:
     return values[:, :3].copy(), Rotation.from_quat(values[:, [4, 5, 6, 3]])
 
 
+class ScriptedPolicy:
+    """The scripted receiver bound to one env: ``policy(obs)`` gives actions from the policy observations,
+    ``restart(dones)`` sends the worlds that just ended back to the approach phase."""
+
+    def __init__(self, env, controller: ScriptedReceiver | None = None):
+        self.controller = controller or ScriptedReceiver()
+        views, task = env.task_views(), env.cfg.task
+        # The hand frame is rigid in the tool frame: one world's offset serves all.
+        self._hand_in_tool = _relative(views["tool"][0], views["hand"][0])
+        self._target = views["target"]
+        self._steps = {"translation_step": task.tool_translation_step, "rotation_step": task.tool_rotation_step}
+        self.controller.reset(env.num_envs, env.device)
+
+    def __call__(self, obs: torch.Tensor) -> torch.Tensor:
+        return self.controller.act(obs, self._hand_in_tool, self._target, **self._steps)
+
+    def restart(self, dones: torch.Tensor) -> None:
+        self.controller.phase[dones > 0] = APPROACH
+        self.controller.timer[dones > 0] = 0
+
+
 def run_scripted(env, controller: ScriptedReceiver | None = None, on_step=None) -> dict[str, float]:
     """Run every world's first episode with the scripted receiver; returns outcome rates.
 
@@ -110,19 +131,14 @@ def run_scripted(env, controller: ScriptedReceiver | None = None, on_step=None) 
     """
     from handover.kernels import episode as ek
 
-    controller = controller or ScriptedReceiver()
-    n, task = env.num_envs, env.cfg.task
+    n = env.num_envs
     obs = env.reset()["policy"]
     views = env.task_views()
-    hand_in_tool = _relative(views["tool"][0], views["hand"][0])
-    target = views["target"]
-    controller.reset(n, obs.device)
+    policy = ScriptedPolicy(env, controller)
     first = torch.zeros(n, dtype=torch.int32, device=obs.device)
     grasped = torch.zeros(n, dtype=torch.bool, device=obs.device)
     for _ in range(env.max_episode_length):
-        actions = controller.act(obs, hand_in_tool, target, translation_step=task.tool_translation_step,
-                                 rotation_step=task.tool_rotation_step)  # fmt: skip
-        out, _, dones, _ = env.step(actions)
+        out, _, dones, _ = env.step(policy(obs))
         if on_step is not None:
             on_step(dones)
         obs = out["policy"]
@@ -131,8 +147,7 @@ def run_scripted(env, controller: ScriptedReceiver | None = None, on_step=None) 
         grasped |= pending & ((outcome & ek.OUTCOME_GRASPED) != 0)
         ended = pending & (dones > 0)
         first[ended] = outcome[ended]
-        controller.phase[dones > 0] = APPROACH
-        controller.timer[dones > 0] = 0
+        policy.restart(dones)
     rates = {
         "success": (first & ek.OUTCOME_SUCCESS) != 0,
         "grasp": grasped,
