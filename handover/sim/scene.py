@@ -218,7 +218,9 @@ class HandoverScene:
         """Physics steps whose contact/constraint buffers overflowed, per world since its last reset."""
 
     # ------------------------------------------------------------------ stepping
-    def _simulate(self) -> None:
+    def simulate(self) -> None:
+        """One control step, launched eagerly: the body that :meth:`step` captures, and that the task
+        layer records inside its own, larger graph."""
         dt = self.sim_cfg.dt
         for substep in range(self.sim_cfg.substeps):
             if substep == self.sim_cfg.substeps - 1:
@@ -261,11 +263,11 @@ class HandoverScene:
     def step(self) -> None:
         """Advance every world by one control step (``substeps`` physics steps)."""
         if not self.sim_cfg.use_graph:
-            self._simulate()
+            self.simulate()
             return
         if self._graph is None:
             with wp.ScopedCapture(device=self.device) as capture:
-                self._simulate()
+                self.simulate()
             self._graph = capture.graph
         wp.capture_launch(self._graph)
 

@@ -209,7 +209,7 @@ class HandoverEnv(VecEnv):
                 dt=self.cfg.sim.control_dt, giver=self._giver,
             )  # fmt: skip
             self._arm_ik(self._giver_arm, self._giver.target, self._giver.jacobian)
-        scene._simulate()
+        scene.simulate()
         self._evaluate_frames()
         launch_aggregate_contacts(
             force=scene.receiver_sensor_force, force_threshold=self.cfg.reward.contact_force_threshold,
