@@ -167,15 +167,14 @@ def _relative(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
 
 
 def main(argv: list[str] | None = None) -> None:
-    from pathlib import Path
-
     import warp as wp
     from hydra import compose, initialize_config_dir
 
+    from handover.sim.config import CONF_DIR
     from handover.task import make_env
 
     overrides = list(sys.argv[1:] if argv is None else argv)
-    with initialize_config_dir(str(Path(__file__).resolve().parents[1] / "conf"), version_base="1.3"):
+    with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
         cfg = compose("train", overrides=overrides)
     if str(cfg.sim.device).startswith("cuda") and not wp.is_cuda_available():
         cfg.sim.device = "cpu"

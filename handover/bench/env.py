@@ -15,7 +15,7 @@ from pathlib import Path
 
 import yaml
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+from handover.sim.config import CONF_DIR
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _config(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
     def group(name: str, value: str) -> dict:
-        return yaml.safe_load((CONF / name / f"{value}.yaml").read_text())
+        return yaml.safe_load((CONF_DIR / name / f"{value}.yaml").read_text())
 
     task = group("task", "default")
     if args.bank_size is not None:

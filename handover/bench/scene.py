@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-CONF = Path(__file__).resolve().parents[2] / "conf"
+from handover.sim.config import CONF_DIR
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -34,19 +34,16 @@ def run_scene_bench(args: argparse.Namespace) -> list[dict]:
     from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
     from handover.sim.scene import HandoverScene
 
-    sim_values = yaml.safe_load((CONF / "sim" / f"{args.sim}.yaml").read_text())
-    scene_cfg = load_yaml(SceneConfig, CONF / "scene" / "default.yaml")
+    sim_values = yaml.safe_load((CONF_DIR / "sim" / f"{args.sim}.yaml").read_text())
+    scene_cfg = load_yaml(SceneConfig, CONF_DIR / "scene" / "default.yaml")
     results = []
     for worlds in args.world_counts:
         sim = from_dict(SimConfig, {**sim_values, "num_envs": worlds, "use_graph": not args.no_graph})
-        obj = load_yaml(ObjectConfig, CONF / "object" / f"{args.object}.yaml")
+        obj = load_yaml(ObjectConfig, CONF_DIR / "object" / f"{args.object}.yaml")
         t0 = time.perf_counter()
         scene = HandoverScene(sim, scene_cfg, obj)
         q = scene.home_joint_q()
-        scene.reset_joint_q.assign(np.tile(q, worlds).astype(np.float32))
-        scene.reset_target_q.assign(np.tile(scene.home_target_q(q), worlds).astype(np.float32))
-        scene.reset_mask.fill_(True)
-        scene.reset_worlds()
+        scene.reset_all_worlds(q, scene.home_target_q(q))
         wp.synchronize()
         t1 = time.perf_counter()
         scene.step()

@@ -4,14 +4,14 @@ from __future__ import annotations
 
 import logging
 import random
-from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
+from handover.sim.config import CONF_DIR
+
 log = logging.getLogger(__name__)
 
-CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
 CPU_PRESET = CONF_DIR / "sim" / "cpu.yaml"
 APP_ONLY_AGENT_KEYS = ("num_envs", "max_iterations")
 """Keys of ``conf/agent/*.yaml`` read by the app; the rest is RSL-RL's ``train_cfg``."""

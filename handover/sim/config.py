@@ -9,9 +9,13 @@ from __future__ import annotations
 import dataclasses
 import typing
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, TypeVar
 
 T = TypeVar("T")
+
+CONF_DIR = Path(__file__).resolve().parents[2] / "conf"
+"""The Hydra config tree (``conf/``) of the repository (the package is installed editable)."""
 
 
 @dataclass(kw_only=True)

@@ -11,34 +11,28 @@ repeats from the settled state until the object stops moving; it prints the YAML
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 import numpy as np
 import warp as wp
 import yaml
 
 from handover.assets.robots import HAND_JOINTS
-from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
-
-CONF = Path(__file__).resolve().parents[2] / "conf"
+from handover.sim.config import CONF_DIR, ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
 
 
 def calibrate_giver_grasp(obj: ObjectConfig, *, squeeze: float, seconds: float, rounds: int) -> dict:
     """Settle the grasp ``rounds`` times; returns the new ObjectConfig fields and each round's drift [m]."""
     from handover.sim.scene import HandoverScene
 
-    sim = from_dict(SimConfig, {**yaml.safe_load((CONF / "sim" / "cpu.yaml").read_text()), "num_envs": 1})
-    scene = HandoverScene(sim, load_yaml(SceneConfig, CONF / "scene" / "default.yaml"), obj)
+    sim = from_dict(SimConfig, {**yaml.safe_load((CONF_DIR / "sim" / "cpu.yaml").read_text()), "num_envs": 1})
+    scene = HandoverScene(sim, load_yaml(SceneConfig, CONF_DIR / "scene" / "default.yaml"), obj)
     if not obj.giver_hand_target:  # keep existing targets so that a rerun converges instead of creeping
         obj.giver_hand_target = {n: round(q + squeeze if n[-1] in "123" else q, 4) for n, q in obj.giver_hand_q.items()}
     views = scene.torch_views()
     drifts = []
     for _ in range(rounds):
         q = scene.home_joint_q()
-        scene.reset_joint_q.assign(q.astype(np.float32))
-        scene.reset_target_q.assign(scene.home_target_q(q).astype(np.float32))
-        scene.reset_mask.fill_(True)
-        scene.reset_worlds()
+        scene.reset_all_worlds(q, scene.home_target_q(q))
         start = views["body_q"][0, scene.object_body, :3].numpy().copy()
         for _ in range(round(seconds / sim.control_dt)):
             scene.step()
@@ -66,7 +60,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seconds", type=float, default=1.0, help="settling time per round [s]")
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args(argv)
-    obj = load_yaml(ObjectConfig, CONF / "object" / f"{args.object}.yaml")
+    obj = load_yaml(ObjectConfig, CONF_DIR / "object" / f"{args.object}.yaml")
     result = calibrate_giver_grasp(obj, squeeze=args.squeeze, seconds=args.seconds, rounds=args.rounds)
     print(yaml.safe_dump(result, default_flow_style=None, sort_keys=False, width=120))
 

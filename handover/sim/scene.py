@@ -283,6 +283,14 @@ class HandoverScene:
         self._articulation_mask = wp.zeros(self.model.articulation_count, dtype=wp.bool, device=self.device)
         self._articulations_per_world = self.model.articulation_count // n
 
+    def reset_all_worlds(self, joint_q: np.ndarray, target_q: np.ndarray) -> None:
+        """Reset every world to the same joint coordinates ``joint_q`` and targets ``target_q``,
+        each shape (coords_per_world,)."""
+        self.reset_joint_q.assign(np.tile(joint_q, self.num_envs).astype(np.float32))
+        self.reset_target_q.assign(np.tile(target_q, self.num_envs).astype(np.float32))
+        self.reset_mask.fill_(True)
+        self.reset_worlds()
+
     def reset_worlds(self) -> None:
         """Put the worlds selected by ``reset_mask`` at ``reset_joint_q`` at rest, targets ``reset_target_q``.
 

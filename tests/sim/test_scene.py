@@ -35,10 +35,7 @@ def scene():
 def _reset_all(scene, q=None, target=None):
     q = scene.home_joint_q() if q is None else q
     target = scene.home_target_q(q) if target is None else target
-    scene.reset_joint_q.assign(np.tile(q, scene.num_envs).astype(np.float32))
-    scene.reset_target_q.assign(np.tile(target, scene.num_envs).astype(np.float32))
-    scene.reset_mask.fill_(True)
-    scene.reset_worlds()
+    scene.reset_all_worlds(q, target)
 
 
 def test_worlds_started_equal_stay_equal(scene):
