@@ -2,11 +2,14 @@
 
 ``policy=scripted`` evaluates the hand-written receiver (:mod:`handover.scripted`) instead of a
 checkpoint. The policy acts deterministically (the actor's mean) in ``min(episodes, max_worlds)``
-worlds, and each world's first episode is classified by :func:`handover.evaluation.classify_episode`
-(TASK.md §10, docs/evaluation.md). The Hydra run dir gets ``eval.json`` (counts, percentages, 95 %
-Wilson intervals, thresholds, per-episode records), ``eval.md`` (the table) and ``eval.mcap``
-(channel ``episodes``: one row per episode; channel ``distances``: per step, each world's
-d(grasp, target) total / translation / rotation while its first episode runs).
+worlds; world ``w`` contributes its first ``episodes // worlds`` (+1 for the first ``episodes % worlds``
+worlds) episodes, each classified by :func:`handover.evaluation.classify_episode` (TASK.md §10,
+docs/evaluation.md). The output dir (the Hydra run dir) gets ``eval.json`` (counts, percentages, 95 %
+Wilson intervals, thresholds, per-episode records), ``eval.md`` (the table), ``eval.mcap`` (channel
+``episodes``: one row per episode; channel ``distances``: per step, of every world in an evaluated
+episode, ``grasped`` and the total / translation / rotation of d(hand, grasp) and d(grasp, target))
+and, with ``record=N``, ``recording/recording.usdc`` (:mod:`handover.recording`). Existing files are
+never overwritten.
 """
 
 from __future__ import annotations
@@ -21,7 +24,15 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
-from handover.evaluation import EpisodeTracker, Thresholds, classify_episode, markdown_table, summarize
+from handover.evaluation import (
+    DISTANCE_FRAMES,
+    DISTANCE_PARTS,
+    EpisodeTracker,
+    Thresholds,
+    classify_episode,
+    markdown_table,
+    summarize,
+)
 
 log = logging.getLogger(__name__)
 
@@ -50,8 +61,23 @@ def _scripted_policy(env):
     return (lambda obs: policy(obs["policy"])), policy.restart
 
 
+EVAL_FILES = ("eval.json", "eval.md", "eval.mcap")
+
+
+def episode_quota(episodes: int, worlds: int):
+    """Episodes each world evaluates, fixed before any is run: ``episodes`` spread evenly over ``worlds``."""
+    import torch
+
+    return episodes // worlds + (torch.arange(worlds) < episodes % worlds).long()
+
+
+def _write_new(path: Path, text: str) -> None:
+    with path.open("x") as f:  # never overwrite
+        f.write(text)
+
+
 def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
-    """Build the env and the policy, run every world's first episode, write the eval files; returns the summary."""
+    """Build the env and the policy, run the evaluated episodes, write the eval files; returns the summary."""
     import torch
     import warp as wp
 
@@ -60,12 +86,18 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
 
     if cfg.policy not in ("checkpoint", "scripted"):
         raise ValueError(f"policy must be checkpoint or scripted, got {cfg.policy!r}")
-    if cfg.episodes < 1 or cfg.episodes > cfg.max_worlds:
-        raise ValueError(f"episodes={cfg.episodes}: one episode per world, so 1..max_worlds={cfg.max_worlds}")
+    if cfg.episodes < 1 or cfg.max_worlds < 1:
+        raise ValueError(f"episodes={cfg.episodes} and max_worlds={cfg.max_worlds} must be >= 1")
+    worlds = min(int(cfg.episodes), int(cfg.max_worlds))
+    if not 0 <= cfg.record <= worlds:
+        raise ValueError(f"record={cfg.record}: worlds to record, 0..{worlds} (the evaluated worlds)")
+    existing = [name for name in EVAL_FILES if (run_dir / name).exists()]
+    if existing:
+        raise FileExistsError(f"{run_dir} already holds {', '.join(existing)}; evaluate into a new directory")
     if str(cfg.sim.device).startswith("cuda") and not wp.is_cuda_available():
         log.warning("no CUDA device: sim.device=%s falls back to cpu", cfg.sim.device)
         cfg.sim.device = "cpu"
-    cfg.sim.num_envs = int(cfg.episodes)
+    cfg.sim.num_envs = worlds
     thresholds = Thresholds(**cfg.thresholds)
     torch.manual_seed(cfg.seed)
     env = make_env(cfg)
@@ -79,40 +111,63 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     scene = env.scene
     bodies, views = scene.torch_views(), env.task_views()
     obj, palm = scene.object_body, scene.giver.palm_body
-    tracker = EpisodeTracker(env.num_envs, env.cfg.sim.control_dt, thresholds, env.device)
+    quota = episode_quota(int(cfg.episodes), worlds).to(env.device)
+    tracker = EpisodeTracker(quota, env.cfg.sim.control_dt, thresholds)
+    recorder = None
+    if cfg.record:
+        from handover.recording import BodyRecorder
+
+        recorder = BodyRecorder(scene, int(cfg.record))
+    distance_rows = []
+
+    def observe(step: int, measured: torch.Tensor) -> None:
+        """Per-step outputs of the worlds in an evaluated episode (``t``: steps taken in it, 0 = reset state)."""
+        if recorder is not None:
+            recorder.add(step, bodies["body_q"], measured)
+        worlds_now = torch.nonzero(measured).flatten()
+        if len(worlds_now):
+            row = {"step": step, "world": worlds_now, "episode": tracker.count[worlds_now],
+                   "t": tracker.steps[worlds_now], "grasped": views["grasped"][worlds_now].bool()}  # fmt: skip
+            for frame in DISTANCE_FRAMES:
+                d = views[f"{frame}_distance"][worlds_now].cpu().numpy()
+                row.update({f"{frame}_{part}": d[:, c] for c, part in enumerate(DISTANCE_PARTS)})
+            distance_rows.append(row)
+
     obs = env.reset()
     tracker.start(bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm])
-    distance_rows = []
+    observe(0, tracker.pending)
     with torch.inference_mode():
-        for step in range(env.max_episode_length):
+        # every episode ends by its time-out, so the world with the largest quota finishes in this many steps
+        for step in range(1, int(quota.max()) * env.max_episode_length + 1):
             obs, _, dones, _ = env.step(act(obs))
-            live = tracker.update(step, dones, views["outcome"], bodies["body_q"][:, obj, :3],
-                                  bodies["body_q"][:, palm], bodies["giver_object_force"],
-                                  bodies["overflow_count"])  # fmt: skip
+            tracker.update(dones, views["outcome"], bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm],
+                           bodies["giver_object_force"], bodies["overflow_count"])  # fmt: skip
             if on_dones is not None:
                 on_dones(dones)
-            d = views["target_distance"].cpu().numpy()
-            worlds = torch.nonzero(live).flatten().tolist()
-            if worlds:
-                distance_rows.append({"step": step, "world": worlds, "d": d[worlds, 0], "translation": d[worlds, 1],
-                                      "rotation": d[worlds, 2]})  # fmt: skip
             if not bool(tracker.pending.any()):
                 break
+            observe(step, tracker.pending)
 
     records = tracker.records()
     summary = summarize(records, thresholds)
     summary["config"] = {"policy": cfg.policy, "checkpoint": cfg.checkpoint, "object": cfg.object.name,
                          "perturbation": cfg.perturbation.name, "reward": cfg.reward.distance, "seed": cfg.seed,
-                         "episode_length": env.max_episode_length}  # fmt: skip
+                         "episode_length": env.max_episode_length, "worlds": worlds,
+                         "speed_window_steps": tracker.window_steps}  # fmt: skip
     summary["episode_records"] = [{**asdict(r), "outcome": classify_episode(r, thresholds)} for r in records]
-    (run_dir / "eval.json").write_text(json.dumps(summary, indent=2))
+    run_dir.mkdir(parents=True, exist_ok=True)
+    _write_new(run_dir / "eval.json", json.dumps(summary, indent=2))
     title = f"Evaluation: {cfg.policy} on {cfg.object.name}, perturbation {cfg.perturbation.name}"
     table = markdown_table(summary, title)
-    (run_dir / "eval.md").write_text(table)
+    _write_new(run_dir / "eval.md", table)
     metadata = {**run_metadata(), "config": {"yaml": OmegaConf.to_yaml(cfg, resolve=True)}}
     with McapFile(run_dir / "eval.mcap", metadata=metadata) as mcap:
         mcap.write_rows("episodes", summary["episode_records"])
         mcap.write_rows("distances", distance_rows)
+    if recorder is not None:
+        path = recorder.write(run_dir / "recording", cfg.object.name, env.cfg.sim.control_dt,
+                              summary["episode_records"])  # fmt: skip
+        log.info("recording of %d world(s): %s", cfg.record, path)
     print(table)
     return summary
 

@@ -1,16 +1,17 @@
 """Evaluation outcomes (TASK.md §10): per-episode measurements, the classifier and the statistics.
 
-:class:`EpisodeTracker` measures, per world and over its first episode only, what the anomaly rules
+:class:`EpisodeTracker` measures, per world and over its first ``quota`` episodes, what the anomaly rules
 need; :func:`classify_episode` turns one :class:`EpisodeRecord` into ``success``, ``indetermination``
 or ``fail`` from :class:`Thresholds` alone (a pure function, tested on constructed episodes).
 
 Anomalies, all measured on control steps at which the giver still touches the object (giver-object
 contact force > ``contact_force``, the last physics substep's contacts):
 
-- **interpenetration**: the object's speed *in the giver palm frame* (finite difference of the object
-  centre expressed in the palm frame, over one control step). A held object moves with the palm; an
-  object that is pulled through the giver's fingers moves fast relative to them while still touching.
-- **snatch**: the object's world speed (finite difference of its centre) while the giver touches it.
+- **interpenetration**: the object's speed *in the giver palm frame* (displacement of the object centre
+  expressed in the palm frame over ``speed_window``, divided by it). A held object moves with the palm;
+  an object that is pulled through the giver's fingers moves fast relative to them while still touching.
+- **snatch**: the object's world speed (displacement of its centre over the same window) while the
+  giver touches it.
 - **overflow**: any physics step of the episode whose contact or constraint buffers overflowed
   (``HandoverScene.overflow_count``).
 
@@ -30,6 +31,12 @@ from handover.kernels import episode as ek
 OUTCOMES = ("success", "indetermination", "fail")
 
 
+DISTANCE_FRAMES = ("hand", "target")
+"""Per-step distances logged: d(hand frame, grasp frame), the approach (paper Fig. 7), and d(grasp frame,
+manipulation target), the carry after the grasp."""
+DISTANCE_PARTS = ("total", "translation", "rotation")
+
+
 @dataclass(frozen=True, kw_only=True)
 class Thresholds:
     """Anomaly thresholds (``conf/evaluate.yaml`` ``thresholds``), reported with every result."""
@@ -40,13 +47,18 @@ class Thresholds:
     """[m/s] object world speed, while touching the giver, above which it was snatched unphysically."""
     contact_force: float = 0.0
     """[N] giver-object force above which the giver counts as touching (§9 release: 0)."""
+    speed_window: float = 0.1
+    """[s] both speeds are displacements over this window (whole control steps, at least one) divided by
+    it: the 0.25 g object rattles in the grip by about 1 cm per control step, which a one-step finite
+    difference reads as 1-3 m/s although the object goes nowhere (docs/evaluation.md)."""
 
 
 @dataclass(frozen=True, kw_only=True)
 class EpisodeRecord:
-    """Measurements of one episode (a world's first)."""
+    """Measurements of one episode (episode ``episode`` of world ``world``)."""
 
     world: int
+    episode: int = 0
     outcome_bits: int
     """``handover.kernels.episode.OUTCOME_*`` bits of the ending step (0: did not end)."""
     length: int
@@ -151,53 +163,88 @@ def _rotate_inverse(q_xyzw: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
 
 
 class EpisodeTracker:
-    """Per-world measurements of each world's first episode, fed once per control step.
+    """Per-world measurements of the first ``quota[w]`` episodes of every world ``w``, fed once per control step.
+
+    Which episodes count is fixed before any is run (a world's first ``quota[w]``), so worlds whose
+    episodes end sooner (successes, drops) contribute no more episodes than the others: the counted
+    episodes are an unbiased sample of the env's episode distribution.
 
     Args:
-        num_envs: Worlds.
+        quota: Episodes to evaluate in each world, int64 shape (num_envs,).
         control_dt: [s] one control step.
         thresholds: Only ``contact_force`` is used here (what counts as touching).
-        device: Torch device of the env's tensors.
     """
 
-    def __init__(self, num_envs: int, control_dt: float, thresholds: Thresholds, device) -> None:
-        self.dt, self.contact_force = control_dt, thresholds.contact_force
-        zeros = torch.zeros(num_envs, device=device)
-        self.pending = torch.ones(num_envs, dtype=torch.bool, device=device)
-        self.outcome = torch.zeros(num_envs, dtype=torch.int64, device=device)
-        self.length = torch.zeros(num_envs, dtype=torch.int64, device=device)
-        self.max_in_giver, self.max_touching = zeros.clone(), zeros.clone()
-        self.overflow = torch.zeros(num_envs, dtype=torch.int64, device=device)
-        self._previous: tuple[torch.Tensor, torch.Tensor] | None = None
+    def __init__(self, quota: torch.Tensor, control_dt: float, thresholds: Thresholds) -> None:
+        self.contact_force, self.quota = thresholds.contact_force, quota
+        self.window_steps = max(1, round(thresholds.speed_window / control_dt))
+        self.window = self.window_steps * control_dt
+        n, slots, device = len(quota), int(quota.max()), quota.device
+        self._slot = torch.arange(slots, device=device)
+        # per (world, episode): the finished episodes' measurements
+        self.outcome = torch.zeros(n, slots, dtype=torch.int64, device=device)
+        self.length = torch.zeros(n, slots, dtype=torch.int64, device=device)
+        self.max_in_giver = torch.zeros(n, slots, device=device)
+        self.max_touching = torch.zeros(n, slots, device=device)
+        self.overflow = torch.zeros(n, slots, dtype=torch.int64, device=device)
+        # per world: the episode in progress
+        self.count = torch.zeros(n, dtype=torch.int64, device=device)
+        """Episodes of each world finished so far (the index of the one in progress)."""
+        self.steps = torch.zeros(n, dtype=torch.int64, device=device)
+        """Control steps taken in each world's episode in progress."""
+        self._in_giver, self._touching = torch.zeros(n, device=device), torch.zeros(n, device=device)
+        self._overflow = torch.zeros(n, dtype=torch.int64, device=device)
+        # the last window_steps object centres (world, giver palm frame); row _oldest is window_steps old
+        self._history = torch.zeros(2, self.window_steps, n, 3, device=device)
+        self._oldest = 0
+
+    @property
+    def pending(self) -> torch.Tensor:
+        """Worlds whose episode in progress is one to evaluate."""
+        return self.count < self.quota
 
     def start(self, object_p: torch.Tensor, palm: torch.Tensor) -> None:
         """The state after the reset: object centre (N, 3), giver palm (N, 7) (p, q xyzw), world frame."""
-        self._previous = (object_p.clone(), _rotate_inverse(palm[:, 3:], object_p - palm[:, :3]))
+        self._history[:] = torch.stack([object_p, _rotate_inverse(palm[:, 3:], object_p - palm[:, :3])])[:, None]
 
-    def update(self, step: int, dones: torch.Tensor, outcome: torch.Tensor, object_p: torch.Tensor, palm: torch.Tensor,
+    def update(self, dones: torch.Tensor, outcome: torch.Tensor, object_p: torch.Tensor, palm: torch.Tensor,
                giver_force: torch.Tensor, overflow_count: torch.Tensor) -> torch.Tensor:  # fmt: skip
         """Add one control step (values after ``env.step``); returns the mask of the worlds measured on it."""
-        ended = self.pending & (dones > 0)
-        self.outcome[ended] = outcome[ended].long()
-        self.length[ended] = step + 1
-        live = self.pending & ~ended  # the ended worlds' bodies are already reset
-        in_palm = _rotate_inverse(palm[:, 3:], object_p - palm[:, :3])
-        prev_p, prev_in_palm = self._previous
-        speed = (object_p - prev_p).norm(dim=1) / self.dt
-        speed_in_giver = (in_palm - prev_in_palm).norm(dim=1) / self.dt
+        pending = self.pending
+        ended = pending & (dones > 0)
+        live = pending & ~ended  # the ended worlds' bodies are already reset
+        now = torch.stack([object_p, _rotate_inverse(palm[:, 3:], object_p - palm[:, :3])])
+        # an episode's first windows start at its reset state (shorter displacements, same divisor)
+        speed, speed_in_giver = (now - self._history[:, self._oldest]).norm(dim=2) / self.window
         touching = live & (giver_force > self.contact_force)
-        self.max_touching = torch.where(touching, self.max_touching.maximum(speed), self.max_touching)
-        self.max_in_giver = torch.where(touching, self.max_in_giver.maximum(speed_in_giver), self.max_in_giver)
+        self._touching = torch.where(touching, self._touching.maximum(speed), self._touching)
+        self._in_giver = torch.where(touching, self._in_giver.maximum(speed_in_giver), self._in_giver)
         # overflow_count is cumulative since the world's reset (and zeroed by it)
-        self.overflow = torch.where(live, self.overflow.maximum(overflow_count.long()), self.overflow)
-        self.pending &= ~ended
-        self._previous = (object_p.clone(), in_palm)
+        self._overflow = torch.where(live, self._overflow.maximum(overflow_count.long()), self._overflow)
+        self.steps += pending.long()
+        slot = ended[:, None] & (self._slot[None, :] == self.count[:, None])  # no host sync
+        for done, current in ((self.outcome, outcome.long()), (self.length, self.steps),
+                              (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
+                              (self.overflow, self._overflow)):  # fmt: skip
+            done.copy_(torch.where(slot, current[:, None], done))
+        # the ended worlds start their next episode from the state these values already show
+        self.count += ended.long()
+        for current in (self.steps, self._in_giver, self._touching, self._overflow):
+            current.masked_fill_(ended, 0)
+        self._history[:, self._oldest] = now
+        self._history = torch.where(ended[None, None, :, None], now[:, None], self._history)
+        self._oldest = (self._oldest + 1) % self.window_steps
         return live
 
     def records(self) -> list[EpisodeRecord]:
-        """One record per world; a world still pending has outcome 0 (did not end: a fail)."""
-        cols = [t.cpu().tolist() for t in (self.outcome, self.length, self.max_in_giver, self.max_touching,
-                                           self.overflow)]  # fmt: skip
-        return [EpisodeRecord(world=w, outcome_bits=o, length=n, max_speed_in_giver_frame=a,
-                              max_speed_touching_giver=b, overflow_steps=c)
-                for w, (o, n, a, b, c) in enumerate(zip(*cols, strict=True))]  # fmt: skip
+        """One record per evaluated episode, by world then episode; one still pending has outcome 0 (a fail)
+        and the measurements so far."""
+        in_progress = self.pending[:, None] & (self._slot[None, :] == self.count[:, None])
+        cols = [torch.where(in_progress, current[:, None], done).cpu().tolist() for done, current in (
+            (self.outcome, torch.zeros_like(self.steps)), (self.length, self.steps),
+            (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
+            (self.overflow, self._overflow))]  # fmt: skip
+        return [EpisodeRecord(world=w, episode=k, outcome_bits=cols[0][w][k], length=cols[1][w][k],
+                              max_speed_in_giver_frame=cols[2][w][k], max_speed_touching_giver=cols[3][w][k],
+                              overflow_steps=cols[4][w][k])
+                for w, quota in enumerate(self.quota.tolist()) for k in range(quota)]  # fmt: skip

@@ -1,29 +1,52 @@
-"""Training reward curves (paper Fig. 5): ``python -m handover.report <run dirs...> [--out curves.png]``.
+"""The paper's figures from MCAP files: ``python -m handover.report <dirs...> [--out-dir figures]``.
 
-Each run dir's metrics (``metrics.mcap`` and its resumes) gives ``Training/mean_reward`` against env
-steps; runs are grouped by the reward type of their config (``reward.distance`` in the ``config``
-metadata record, so seeds of one reward type share a panel). A panel shows the mean over seeds,
-interpolated on a common env-step grid up to the shortest run, with a min-max band.
+- ``reward_curves.png`` (Fig. 5), from every given dir with training metrics (``metrics.mcap`` and its
+  resumes): ``Training/mean_reward`` against env steps, runs grouped by the reward type of their config
+  (``reward.distance`` in the ``config`` metadata record, so seeds of one reward type share a panel).
+  A panel shows the mean over seeds, interpolated on a common env-step grid up to the shortest run,
+  with a min-max band.
+- ``distance_minimisation.png`` (Fig. 7) and ``distance_minimisation.json``, from every ``eval.mcap``
+  in or below the given dirs (``handover.evaluate`` and ``handover.tables`` outputs): per reward type a
+  row of three panels, global, translational and rotational d(hand frame, grasp frame) in that reward's
+  own distance, over the approach of the §9-successful episodes, from reset to the grasp (time
+  normalised to that span), mean with a 25-75 % band; the rotation panel gives the mean relative
+  reduction of the rotation distance, 1 - d_rot(last) / d_rot(reset) (paper: about 43 % for DQ).
+
+Existing output files are never overwritten.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from handover.logging import metrics_files, read_metadata, read_metrics
+from handover.evaluation import DISTANCE_PARTS
+from handover.logging import metrics_files, read_metadata, read_metrics, read_tables
 
 GRID_POINTS = 200
 
 
+DISTANCE_PANELS = ("global", "translation", "rotation")
+"""Fig. 7 columns: the ``distances`` channel's ``hand_total``, ``hand_translation`` and ``hand_rotation``."""
+
+
+def run_config(mcap_path: Path) -> dict:
+    """The resolved config of the run that wrote ``mcap_path`` (its ``config`` metadata record; {} if none)."""
+    config = read_metadata(mcap_path).get("config", {}).get("yaml")
+    return (yaml.safe_load(config) or {}) if config else {}
+
+
 def reward_type(run_dir: Path) -> str:
     """The run's ``reward.distance`` (dq, euler, matrix) from its metrics file's ``config`` record."""
-    config = read_metadata(metrics_files(run_dir)[0]).get("config", {}).get("yaml")
-    reward = (yaml.safe_load(config) or {}).get("reward", {}) if config else {}
-    return str(reward.get("distance", "unknown"))
+    return _reward_of(run_config(metrics_files(run_dir)[0]))
+
+
+def _reward_of(config: dict) -> str:
+    return str(config.get("reward", {}).get("distance", "unknown"))
 
 
 def reward_curve(run_dir: Path) -> tuple[np.ndarray, np.ndarray]:
@@ -70,24 +93,118 @@ def reward_figure(run_dirs: list[Path]):
     return fig
 
 
-def plot_reward_curves(run_dirs: list[Path], out: Path) -> list[str]:
-    """Write the figure to ``out`` (PNG); returns the panels' titles."""
+def episode_distances(eval_mcap: Path, frame: str = "hand",
+                      outcomes=("success", "indetermination")) -> dict[tuple[int, int], np.ndarray]:  # fmt: skip
+    """``{(world, episode): (steps, 4)}`` from reset on, in step order, of the ``eval.mcap``'s episodes with
+    one of ``outcomes`` (default: the §9 successes): columns total, translation, rotation of the ``frame``
+    distance (``hand``: d(hand, grasp); ``target``: d(grasp, target)) and ``grasped`` (0 / 1)."""
+    tables = read_tables(eval_mcap)
+    episodes, rows = tables["episodes"], tables.get("distances", {})
+    series: dict[tuple[int, int], list] = {(w, k): [] for w, k, outcome in zip(
+        episodes["world"], episodes["episode"], episodes["outcome"], strict=True) if outcome in outcomes}  # fmt: skip
+    names = ("world", "episode", "t", *(f"{frame}_{part}" for part in DISTANCE_PARTS), "grasped")
+    for world, episode, t, *values in zip(*(rows.get(name, []) for name in names), strict=True):
+        for w, k, step, *d in zip(world, episode, t, *values, strict=True):
+            if (w, k) in series:
+                series[(w, k)].append((step, *d))
+    return {key: np.array(sorted(s), dtype=float)[:, 1:] for key, s in series.items() if s}
+
+
+def approach(series: np.ndarray) -> np.ndarray:
+    """The rows of one episode's series from reset to the first grasped step (all of it if never grasped)."""
+    grasped = np.flatnonzero(series[:, 3])
+    return series[: grasped[0] + 1] if len(grasped) else series
+
+
+def relative_reduction(series: list[np.ndarray], column: int = 2) -> float:
+    """Mean over episodes of 1 - d(last) / d(reset) of one distance column (rotation by default)."""
+    return float(np.mean([1.0 - s[-1, column] / s[0, column] for s in series if s[0, column] > 0]))
+
+
+def _normalised(series: list[np.ndarray]) -> np.ndarray:
+    """The episodes on a common grid of GRID_POINTS over their own span: (episodes, GRID_POINTS, 3)."""
+    grid = np.linspace(0.0, 1.0, GRID_POINTS)
+    return np.stack([np.stack([np.interp(grid, np.linspace(0.0, 1.0, len(s)), s[:, c]) for c in range(3)], axis=1)
+                     if len(s) > 1 else np.repeat(s[:, :3], GRID_POINTS, axis=0) for s in series])  # fmt: skip
+
+
+def distance_figure(eval_files: list[Path]):
+    """Fig. 7: one row per reward type (sorted), panels global / translation / rotation; and the reductions."""
+    import matplotlib
+
+    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig = reward_figure(run_dirs)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=120)
+    groups: dict[str, list[np.ndarray]] = {}
+    for path in eval_files:
+        groups.setdefault(_reward_of(run_config(path)), []).extend(map(approach, episode_distances(path).values()))
+    names = sorted(groups)
+    fig, axes = plt.subplots(len(names), 3, figsize=(13.5, 3.2 * len(names)), squeeze=False)
+    reductions = {}
+    for row, name in zip(axes, names, strict=True):
+        series = groups[name]
+        if not series:
+            raise ValueError(f"no §9-successful episode with distances among the {name} evaluations")
+        reductions[name] = {"rotation": relative_reduction(series, 2), "translation": relative_reduction(series, 1),
+                            "global": relative_reduction(series, 0), "episodes": len(series)}  # fmt: skip
+        values, grid = _normalised(series), np.linspace(0.0, 1.0, GRID_POINTS)
+        for c, (ax, panel) in enumerate(zip(row, DISTANCE_PANELS, strict=True)):
+            low, mid, high = np.percentile(values[:, :, c], [25, 50, 75], axis=0)
+            ax.plot(grid, values[:, :, c].mean(axis=0), label=f"mean of {len(series)} episodes")
+            ax.plot(grid, mid, ls="--", lw=0.8, label="median")
+            ax.fill_between(grid, low, high, alpha=0.3, label="25-75 %")
+            title = f"{name.upper()}: {panel}"
+            if panel != "global":
+                title += f" ({-100 * reductions[name][panel]:+.0f} %)"
+            ax.set_title(title)
+            ax.set_xlabel("approach time, reset to grasp")
+            ax.grid(alpha=0.3)
+        row[0].set_ylabel(f"{name.upper()} distance")
+        row[0].legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    return fig, reductions
+
+
+def _save(fig, out: Path) -> None:
+    import matplotlib.pyplot as plt
+
+    with out.open("xb") as f:  # never overwrite
+        fig.savefig(f, dpi=120, format="png")
     plt.close(fig)
-    return [ax.get_title() for ax in fig.axes]
+
+
+def write_figures(dirs: list[Path], out_dir: Path) -> dict[str, list[str]]:
+    """Write the figures that the dirs have data for into ``out_dir``; returns ``{file name: panel titles}``."""
+    train_runs = [d for d in dirs if metrics_files(d)]
+    eval_files = sorted({f for d in dirs for f in [d / "eval.mcap", *d.rglob("eval.mcap")] if f.is_file()})
+    if not train_runs and not eval_files:
+        raise FileNotFoundError(f"no metrics*.mcap or eval.mcap in {', '.join(map(str, dirs))}")
+    outputs = {"reward_curves.png": train_runs, "distance_minimisation.png": eval_files}
+    existing = [name for name, inputs in outputs.items() if inputs and (out_dir / name).exists()]
+    if existing:
+        raise FileExistsError(f"{out_dir} already holds {', '.join(existing)}; choose another --out-dir")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    panels = {}
+    if train_runs:
+        fig = reward_figure(train_runs)
+        panels["reward_curves.png"] = [ax.get_title() for ax in fig.axes]
+        _save(fig, out_dir / "reward_curves.png")
+    if eval_files:
+        fig, reductions = distance_figure(eval_files)
+        panels["distance_minimisation.png"] = [ax.get_title() for ax in fig.axes]
+        _save(fig, out_dir / "distance_minimisation.png")
+        with (out_dir / "distance_minimisation.json").open("x") as f:
+            json.dump({"relative_reduction": reductions, "eval_files": list(map(str, eval_files))}, f, indent=2)
+    return panels
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("run_dirs", nargs="+", type=Path)
-    parser.add_argument("--out", type=Path, default=Path("reward_curves.png"))
+    parser.add_argument("dirs", nargs="+", type=Path, help="training run dirs and/or dirs holding eval.mcap files")
+    parser.add_argument("--out-dir", type=Path, default=Path("figures"))
     args = parser.parse_args(argv)
-    panels = plot_reward_curves(args.run_dirs, args.out)
-    print(f"wrote {args.out}: panels {', '.join(panels)} from {len(args.run_dirs)} runs")
+    for name, titles in write_figures(args.dirs, args.out_dir).items():
+        print(f"wrote {args.out_dir / name}: panels {', '.join(titles)}")
 
 
 if __name__ == "__main__":

@@ -26,6 +26,9 @@ class ScriptedReceiver:
 
     pre_grasp_distance: float = 0.08
     """How far behind the grasp frame, along its x axis (the palm normal), the approach aims [m]."""
+    grasp_standoff: float = 0.01
+    """How far short of the grasp frame, along its x (the palm normal), the hand frame stops [m]: room for the
+    fingers to close (1 cm past the grasp frame instead, most objects slipped out of the squeeze)."""
     position_tolerance: float = 0.01
     rotation_tolerance: float = 0.1
     move_in_tolerance: float = 0.006
@@ -55,11 +58,11 @@ class ScriptedReceiver:
         in_tool_r = Rotation.from_quat(hand_in_tool[3:].cpu().numpy())
         hand_p, hand_r = tool_p + tool_r.apply(offset), tool_r * in_tool_r
 
-        goal_p, goal_r = self._hand_goal(grasp_p, grasp_r, target)
+        goal_p, goal_r = self._hand_goal(hand_p, grasp_p, grasp_r, target)
         error_p = torch.as_tensor(np.linalg.norm(goal_p - hand_p, axis=1), device=obs.device)
         error_r = torch.as_tensor((goal_r * hand_r.inv()).magnitude(), device=obs.device)
         self._advance(error_p, error_r, obs[:, 14])
-        goal_p, goal_r = self._hand_goal(grasp_p, grasp_r, target)
+        goal_p, goal_r = self._hand_goal(hand_p, grasp_p, grasp_r, target)
 
         # Tool goal: the hand goal composed with the inverse of the fixed hand frame in the tool frame.
         tool_goal_r = goal_r * in_tool_r.inv()
@@ -74,16 +77,19 @@ class ScriptedReceiver:
         close = ((self.phase >= CLOSE).unsqueeze(1) | preshaping).float()
         return torch.cat([arm, close], dim=1)
 
-    def _hand_goal(self, grasp_p: np.ndarray, grasp_r: Rotation, target: np.ndarray) -> tuple:
+    def _hand_goal(self, hand_p: np.ndarray, grasp_p: np.ndarray, grasp_r: Rotation, target: np.ndarray) -> tuple:
         """Hand frame goal per phase: pre-grasp (behind the grasp frame along its x, the palm normal),
-        the grasp frame, or the target."""
+        the grasp frame, or, carrying, where the grasp frame reaches the target (the object may sit off
+        the hand frame after the giver let go)."""
         phase = self.phase.cpu().numpy()
-        goal_p = grasp_p - self.pre_grasp_distance * grasp_r.apply([1.0, 0.0, 0.0])
+        normal = grasp_r.apply([1.0, 0.0, 0.0])
+        goal_p = grasp_p - self.pre_grasp_distance * normal
         goal_q = grasp_r.as_quat()
         at_grasp = phase >= MOVE_IN
-        goal_p[at_grasp] = grasp_p[at_grasp]
+        goal_p[at_grasp] = (grasp_p - self.grasp_standoff * normal)[at_grasp]
         carry = phase == CARRY
-        goal_p[carry], goal_q[carry] = target[carry, :3], target[carry, 3:]
+        goal_p[carry] = target[carry, :3] + (hand_p - grasp_p)[carry]
+        goal_q[carry] = target[carry, 3:]
         return goal_p, Rotation.from_quat(goal_q)
 
     def _advance(self, error_p: torch.Tensor, error_r: torch.Tensor, flexion: torch.Tensor) -> None:

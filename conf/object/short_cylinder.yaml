@@ -2,7 +2,7 @@
 # come from the USD layer assets_usd/objects/short_cylinder.usda (handover.assets.OBJECTS).
 name: short_cylinder
 mass: 0.00025        # [kg] the paper's code: 0.25 g; e.g. object.mass=0.1 for a realistic object
-friction: 1.0
+friction: 2.0        # Coulomb, object-hand contacts take the larger of the two (hands: 1.0); docs/deviations.md
 grasp_offset: -0.175 # grasp frame on the long axis from the centre [m] (TASK.md §4)
 # The giver's grasp on this object, a rest state of the simulation calibrated by
 # `python -m handover.sim.grasp NAME` (last round's drift 3.8e-05 m): targets and settled angles [rad],

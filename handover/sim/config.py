@@ -45,6 +45,10 @@ class DriveConfig:
     """Overrides the asset's armature [kg·m²] when set."""
 
 
+def _drive(stiffness: float, damping: float, effort: float) -> DriveConfig:
+    return DriveConfig(stiffness=stiffness, damping=damping, effort=effort)
+
+
 @dataclass(kw_only=True)
 class SimConfig:
     """Device, world count, timing and solver of the vectorised scene."""
@@ -60,8 +64,15 @@ class SimConfig:
     use_graph: bool = True
     """Capture one control step as a CUDA graph (also replayable on CPU)."""
     solver: SolverConfig = field(default_factory=SolverConfig)
-    arm_drive: DriveConfig = field(default_factory=lambda: DriveConfig(stiffness=800.0, damping=40.0, effort=87.0))
-    hand_drive: DriveConfig = field(default_factory=lambda: DriveConfig(stiffness=3.0, damping=0.1, effort=0.5))
+    receiver_arm_drive: DriveConfig = field(default_factory=lambda: _drive(800.0, 10.0, 87.0))
+    """The receiver arm. Its targets are measured angles plus increments, so it moves at about
+    stiffness/damping times the increment per second: damping sets its top speed."""
+    receiver_hand_drive: DriveConfig = field(default_factory=lambda: _drive(3.0, 0.03, 0.5))
+    """The receiver hand (the policy's synergy increments; damping sets the closing speed)."""
+    giver_arm_drive: DriveConfig = field(default_factory=lambda: _drive(800.0, 40.0, 87.0))
+    """The giver arm, which holds its pose or tracks the slow moving-giver target."""
+    giver_hand_drive: DriveConfig = field(default_factory=lambda: _drive(3.0, 2.0, 0.5))
+    """The giver hand, which holds still and then opens to a fixed pose: more damping opens it gently."""
 
     @property
     def control_dt(self) -> float:
@@ -102,7 +113,7 @@ class SceneConfig:
     """Where the robots stand and how the giver holds the object (TASK.md §1, §3)."""
 
     giver_base_pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    receiver_base_pos: tuple[float, float, float] = (-1.1, 0.0, 0.0)
+    receiver_base_pos: tuple[float, float, float] = (-0.95, 0.15, 0.25)
     giver_home_q: tuple[float, ...] = ()
     """Giver arm joints [rad] at the nominal handover pose."""
     receiver_start_q: tuple[float, ...] = ()

@@ -172,12 +172,17 @@ class HandoverScene:
         kd = self.model.joint_target_kd.numpy()
         effort = self.model.joint_effort_limit.numpy()
         armature = self.model.joint_armature.numpy()
-        for layout in (self.giver, self.receiver):
-            for dofs, drive in ((layout.arm_dofs, self.sim_cfg.arm_drive), (layout.hand_dofs, self.sim_cfg.hand_drive)):
-                idx = self._world_indices(dofs, self.dofs_per_world).ravel()
-                ke[idx], kd[idx], effort[idx] = drive.stiffness, drive.damping, drive.effort
-                if drive.armature is not None:
-                    armature[idx] = drive.armature
+        cfg = self.sim_cfg
+        for dofs, drive in (
+            (self.giver.arm_dofs, cfg.giver_arm_drive),
+            (self.giver.hand_dofs, cfg.giver_hand_drive),
+            (self.receiver.arm_dofs, cfg.receiver_arm_drive),
+            (self.receiver.hand_dofs, cfg.receiver_hand_drive),
+        ):
+            idx = self._world_indices(dofs, self.dofs_per_world).ravel()
+            ke[idx], kd[idx], effort[idx] = drive.stiffness, drive.damping, drive.effort
+            if drive.armature is not None:
+                armature[idx] = drive.armature
         self.model.joint_target_ke.assign(ke)
         self.model.joint_target_kd.assign(kd)
         self.model.joint_effort_limit.assign(effort)

@@ -20,6 +20,7 @@ import warp as wp
 from scipy.spatial.transform import Rotation
 
 from handover.assets import GIVER, robot_usd_path
+from handover.assets.robots import RobotSpec
 from handover.sim.scene import HandoverScene
 from handover.task.config import TaskConfig
 
@@ -48,11 +49,12 @@ class GiverPoseBank:
         return 1.0 - self.arm_q.shape[0] / self.sampled
 
 
-def _giver_model(scene: HandoverScene) -> newton.Model:
+def robot_model(robot: RobotSpec, base_pos, device) -> newton.Model:
+    """One robot alone (arm and hand, nothing else) with its base at ``base_pos``: the model IK solves on."""
     builder = newton.ModelBuilder()
-    base = wp.transform(wp.vec3(*scene.scene_cfg.giver_base_pos), wp.quat_identity())
-    builder.add_usd(str(robot_usd_path(GIVER.name)), xform=base, load_visual_shapes=False)
-    return builder.finalize(device=scene.device)
+    base = wp.transform(wp.vec3(*base_pos), wp.quat_identity())
+    builder.add_usd(str(robot_usd_path(robot.name)), xform=base, load_visual_shapes=False)
+    return builder.finalize(device=device)
 
 
 def _index(labels: list[str], name: str) -> int:
@@ -60,29 +62,44 @@ def _index(labels: list[str], name: str) -> int:
     return names.index(name)
 
 
-def build_giver_pose_bank(scene: HandoverScene, task: TaskConfig, seed: int) -> GiverPoseBank:
-    """Sample ``task.bank_size`` giver palm poses, solve them and keep those within tolerance.
-
-    Raises:
-        RuntimeError: if no sample is accepted.
-    """
-    model = _giver_model(scene)
-    palm = _index(model.body_label, "palm")
+def arm_coords(model: newton.Model, robot: RobotSpec) -> np.ndarray:
+    """Joint coordinate indices of the robot's arm joints in ``model``, base to flange."""
     q_start = model.joint_q_start.numpy()
-    arm = np.array([q_start[_index(model.joint_label, n)] for n in GIVER.arm_joints])
-    home = model.joint_q.numpy().copy()
-    home[arm] = scene.scene_cfg.giver_home_q
+    return np.array([q_start[_index(model.joint_label, n)] for n in robot.arm_joints])
+
+
+def body_poses(model: newton.Model, robot: RobotSpec, arm_q) -> dict[str, np.ndarray]:
+    """World pose (p, q xyzw) of every body of ``model`` by name, the arm at ``arm_q`` (one forward-kinematics pass)."""
+    q = model.joint_q.numpy().copy()
+    q[arm_coords(model, robot)] = arm_q
     state = model.state()
-    newton.eval_fk(model, wp.array(home, dtype=wp.float32, device=model.device), model.joint_qd, state)
-    home_palm = state.body_q.numpy()[palm]
+    newton.eval_fk(model, wp.array(q, dtype=wp.float32, device=model.device), model.joint_qd, state)
+    return {label.split("/")[-1]: pose for label, pose in zip(model.body_label, state.body_q.numpy(), strict=True)}
 
-    k = task.bank_size
-    rng = np.random.default_rng(seed)
-    offset = rng.uniform(-1.0, 1.0, (k, 6)) * np.array([*task.giver_position_range, *task.giver_rotation_range])
-    target_p = home_palm[:3] + offset[:, :3]
-    target_r = Rotation.from_euler("xyz", offset[:, 3:]) * Rotation.from_quat(home_palm[3:])
 
-    dev = model.device
+def solve_palm_ik(
+    model: newton.Model,
+    robot: RobotSpec,
+    seed_q,
+    target_p: np.ndarray,
+    target_r: Rotation,
+    *,
+    seeds: int,
+    noise: float,
+    iterations: int,
+    rng_seed: int,
+) -> tuple[np.ndarray, ...]:
+    """Batched IK of the palm to K target poses (``newton.ik.IKSolver``: Levenberg-Marquardt, analytic Jacobian,
+    position + rotation + joint-limit objectives; seeds: ``seed_q`` and noisy copies).
+
+    Returns the arm joints (K, dof), the reached palm poses (K, 7) and whether each solution is within the
+    joint limits (K,).
+    """  # fmt: skip
+    palm = _index(model.body_label, "palm")
+    arm = arm_coords(model, robot)
+    start = model.joint_q.numpy().copy()
+    start[arm] = seed_q
+    k, dev = len(target_p), model.device
     objectives = [
         newton.ik.IKObjectivePosition(link_index=palm, link_offset=wp.vec3(0.0, 0.0, 0.0),
                                       target_positions=wp.array(target_p, dtype=wp.vec3, device=dev)),
@@ -91,26 +108,42 @@ def build_giver_pose_bank(scene: HandoverScene, task: TaskConfig, seed: int) -> 
         newton.ik.IKObjectiveJointLimit(joint_limit_lower=model.joint_limit_lower,
                                         joint_limit_upper=model.joint_limit_upper),
     ]  # fmt: skip
-    seeds = task.bank_ik_seeds
     solver = newton.ik.IKSolver(
         model, k, objectives, optimizer="lm", jacobian_mode="analytic", sampler="gauss" if seeds > 1 else "none",
-        n_seeds=seeds, noise_std=task.bank_ik_noise, rng_seed=seed,
+        n_seeds=seeds, noise_std=noise, rng_seed=rng_seed,
     )  # fmt: skip
-    q_in = wp.array(np.tile(home, (k, 1)), dtype=wp.float32, device=dev)
+    q_in = wp.array(np.tile(start, (k, 1)), dtype=wp.float32, device=dev)
     q_out = wp.zeros_like(q_in)
-    solver.step(q_in, q_out, iterations=task.bank_ik_iterations)
+    solver.step(q_in, q_out, iterations=iterations)
     # The solver's last forward pass covers every seed; pick each problem's selected seed.
     rows = np.arange(k) * seeds + solver.best_indices.numpy()
     reached = solver.body_q.numpy()[rows, palm]
     q = q_out.numpy()[:, arm]
+    lower, upper = model.joint_limit_lower.numpy()[arm], model.joint_limit_upper.numpy()[arm]
+    return q, reached, np.all((q >= lower) & (q <= upper), axis=1)
 
+
+def build_giver_pose_bank(scene: HandoverScene, task: TaskConfig, seed: int) -> GiverPoseBank:
+    """Sample ``task.bank_size`` giver palm poses, solve them and keep those within tolerance.
+
+    Raises:
+        RuntimeError: if no sample is accepted.
+    """
+    model = robot_model(GIVER, scene.scene_cfg.giver_base_pos, scene.device)
+    home_palm = body_poses(model, GIVER, scene.scene_cfg.giver_home_q)["palm"]
+
+    k = task.bank_size
+    rng = np.random.default_rng(seed)
+    offset = rng.uniform(-1.0, 1.0, (k, 6)) * np.array([*task.giver_position_range, *task.giver_rotation_range])
+    target_p = home_palm[:3] + offset[:, :3]
+    target_r = Rotation.from_euler("xyz", offset[:, 3:]) * Rotation.from_quat(home_palm[3:])
+    q, reached, in_limits = solve_palm_ik(model, GIVER, scene.scene_cfg.giver_home_q, target_p, target_r,
+                                          seeds=task.bank_ik_seeds, noise=task.bank_ik_noise,
+                                          iterations=task.bank_ik_iterations, rng_seed=seed)  # fmt: skip
     position_error = np.linalg.norm(reached[:, :3] - target_p, axis=1)
     rotation_error = (Rotation.from_quat(reached[:, 3:]) * target_r.inv()).magnitude()
-    lower, upper = model.joint_limit_lower.numpy()[arm], model.joint_limit_upper.numpy()[arm]
     accept = (
-        (position_error <= task.bank_position_tolerance)
-        & (rotation_error <= task.bank_rotation_tolerance)
-        & np.all((q >= lower) & (q <= upper), axis=1)
+        (position_error <= task.bank_position_tolerance) & (rotation_error <= task.bank_rotation_tolerance) & in_limits
     )
     if not accept.any():
         raise RuntimeError(f"no giver reset pose of {k} converged; check the reset box and giver_home_q")
@@ -120,9 +153,9 @@ def build_giver_pose_bank(scene: HandoverScene, task: TaskConfig, seed: int) -> 
     object_q = np.concatenate([reached[accept, :3] + palm_r.apply(obj.pos_in_giver_palm),
                                (palm_r * Rotation.from_quat(obj.quat_in_giver_palm)).as_quat()], axis=1)  # fmt: skip
     bank = GiverPoseBank(
-        arm_q=wp.array(q[accept].astype(np.float32), device=dev),
-        object_q=wp.array(object_q.astype(np.float32), device=dev),
-        offset=wp.array(offset[accept].astype(np.float32), device=dev),
+        arm_q=wp.array(q[accept].astype(np.float32), device=scene.device),
+        object_q=wp.array(object_q.astype(np.float32), device=scene.device),
+        offset=wp.array(offset[accept].astype(np.float32), device=scene.device),
         palm_pose=reached[accept],
         home_palm=wp.transform(*home_palm),
         sampled=k,

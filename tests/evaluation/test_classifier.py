@@ -81,29 +81,75 @@ def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     from scipy.spatial.transform import Rotation
 
     dt, n = 0.01, 3
-    tracker = EpisodeTracker(n, dt, THRESHOLDS, "cpu")
-    palm = torch.zeros(n, 7, dtype=torch.float64)
+    one_step = Thresholds(speed_window=dt)  # finite differences over one control step
+    tracker = EpisodeTracker(torch.ones(n, dtype=torch.int64), dt, one_step)
+    palm = torch.zeros(n, 7)
     palm[:, 6] = 1.0
-    obj = torch.tensor([[0.1, 0.0, 0.0]] * n, dtype=torch.float64)
+    obj = torch.tensor([[0.1, 0.0, 0.0]] * n)
     tracker.start(obj, palm)
     # world 0 turns with the palm (held: 0.1 m/s in the world, 0 in the palm); world 1 slides through the
     # static palm at 1 m/s; world 2 slides as fast but the giver does not touch it
-    turned = torch.tensor(Rotation.from_rotvec([0, 0, 0.1 * dt / 0.1]).as_quat())
+    turned = torch.tensor(Rotation.from_rotvec([0, 0, 0.1 * dt / 0.1]).as_quat(), dtype=torch.float32)
     palm_after, obj_after = palm.clone(), obj.clone()
     palm_after[0, 3:] = turned
     obj_after[0] = torch.tensor(Rotation.from_quat(turned.numpy()).apply([0.1, 0.0, 0.0]))
     obj_after[1:, 0] += 1.0 * dt
-    live = tracker.update(0, torch.zeros(n), torch.zeros(n), obj_after, palm_after,
+    live = tracker.update(torch.zeros(n), torch.zeros(n), obj_after, palm_after,
                           giver_force=torch.tensor([1.0, 1.0, 0.0]), overflow_count=torch.tensor([0, 0, 2]))
     assert live.all()
     # then worlds 0 and 2 stay still and world 1 succeeds: its (reset) state on that step is not measured
     ended = torch.tensor([0, 1, 0])
     obj_after[1] = obj[1] + 5.0
-    tracker.update(1, ended, ended * SUCCESS, obj_after, palm_after, torch.ones(n), torch.tensor([0, 0, 2]))
+    tracker.update(ended, ended * SUCCESS, obj_after, palm_after, torch.ones(n), torch.tensor([0, 0, 2]))
     records = tracker.records()
-    assert records[0].max_speed_in_giver_frame == pytest.approx(0.0, abs=1e-9)
+    assert records[0].max_speed_in_giver_frame == pytest.approx(0.0, abs=1e-5)
     assert records[0].max_speed_touching_giver == pytest.approx(0.1, rel=1e-3)
     assert records[1].max_speed_in_giver_frame == pytest.approx(1.0) and records[1].outcome_bits == SUCCESS
     assert records[1].length == 2 and classify_episode(records[1], THRESHOLDS) == "indetermination"
     assert records[2].max_speed_touching_giver == 0.0 and records[2].outcome_bits == 0
     assert records[2].overflow_steps == 2 and classify_episode(records[2], THRESHOLDS) == "fail"
+    assert records[0].length == records[2].length == 2  # still pending: the measurements so far
+
+
+def test_speed_window_ignores_rattling_but_not_passing_through():
+    # world 0 rattles by 2 cm per step in the giver hand (a 2 m/s one-step finite difference, going
+    # nowhere); world 1 slides through the hand at a steady 1 m/s; both touch the giver throughout
+    dt, n, steps = 0.01, 2, 30
+    palm = torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]] * n)
+
+    def run(window: float) -> tuple[EpisodeTracker, list[EpisodeRecord]]:
+        tracker = EpisodeTracker(torch.ones(n, dtype=torch.int64), dt, Thresholds(speed_window=window))
+        tracker.start(torch.tensor([[0.01, 0.0, 0.0], [0.0, 0.0, 0.0]]), palm)
+        for step in range(1, steps + 1):
+            obj = torch.tensor([[0.01 * (-1) ** step, 0.0, 0.0], [1.0 * dt * step, 0.0, 0.0]])
+            tracker.update(torch.zeros(n), torch.zeros(n), obj, palm, torch.ones(n), torch.zeros(n))
+        done = torch.ones(n)
+        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, torch.zeros(n), torch.zeros(n))
+        return tracker, tracker.records()
+
+    tracker, (rattling, through) = run(0.1)
+    assert tracker.window_steps == 10
+    assert rattling.max_speed_in_giver_frame <= 0.02 / 0.1 + 1e-6  # at most 2 cm net over the window
+    assert classify_episode(rattling, THRESHOLDS) == "success"
+    assert through.max_speed_in_giver_frame == pytest.approx(1.0, rel=1e-3)
+    assert classify_episode(through, THRESHOLDS) == "indetermination"
+    _, (rattling_one_step, _) = run(dt)  # what a one-step finite difference made of the rattling
+    assert rattling_one_step.max_speed_in_giver_frame == pytest.approx(2.0, rel=1e-3)
+
+
+def test_tracker_takes_the_first_quota_episodes_of_every_world():
+    # world 0 ends an episode at every step, world 1 every third step; quotas 3 and 1
+    quota = torch.tensor([3, 1])
+    tracker = EpisodeTracker(quota, 0.01, THRESHOLDS)
+    palm = torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]] * 2)
+    tracker.start(torch.zeros(2, 3), palm)
+    bits = [ek.OUTCOME_DROP, SUCCESS, ek.OUTCOME_TIMEOUT, SUCCESS, SUCCESS, SUCCESS]
+    for step in range(6):
+        dones = torch.tensor([1, int(step % 3 == 2)])
+        outcome = torch.tensor([bits[step], SUCCESS]) * dones
+        tracker.update(dones, outcome, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2))
+    assert not tracker.pending.any() and tracker.count.tolist() == [3, 1]  # later episodes are not counted
+    records = tracker.records()
+    # only the first three of world 0 (not the later successes) and the first of world 1 count
+    assert [(r.world, r.episode, r.outcome_bits, r.length) for r in records] == [
+        (0, 0, ek.OUTCOME_DROP, 1), (0, 1, SUCCESS, 1), (0, 2, ek.OUTCOME_TIMEOUT, 1), (1, 0, SUCCESS, 3)]  # fmt: skip

@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 from hydra import compose, initialize_config_dir
@@ -25,38 +26,88 @@ def compose_evaluate(*overrides: str) -> DictConfig:
         return compose("evaluate", overrides=list(overrides))
 
 
-@pytest.mark.slow
-def test_scripted_evaluation_writes_readable_results(tmp_path):
-    run_dir = tmp_path / "run"
+SEVERAL = ["sim=cpu", "episodes=6", "max_worlds=4", "task.episode_length=40", "task.bank_size=64", "record=1"]
+"""6 episodes in 4 worlds (quotas 2, 2, 1, 1), world 0 recorded."""
+
+
+@pytest.fixture(scope="module")
+def scripted_run(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
+    run_dir = tmp_path_factory.mktemp("eval") / "run"
     env = {**os.environ, "OMP_NUM_THREADS": "1", "PYTHONPATH": str(REPO_DIR)}
-    result = subprocess.run([sys.executable, "-m", "handover.evaluate", "policy=scripted", *SMALL,
+    result = subprocess.run([sys.executable, "-m", "handover.evaluate", "policy=scripted", *SEVERAL,
                              f"hydra.run.dir={run_dir}"], cwd=REPO_DIR, env=env, capture_output=True, text=True,
                             timeout=600)  # fmt: skip
     assert result.returncode == 0, result.stderr[-4000:]
+    return run_dir, result
+
+
+@pytest.mark.slow
+def test_scripted_evaluation_writes_readable_results(scripted_run):
+    run_dir, result = scripted_run
     assert "| total_success |" in result.stdout and "snatch_speed = 1.0" in result.stdout
 
     summary = json.loads((run_dir / "eval.json").read_text())
-    assert summary["episodes"] == 4
+    assert summary["episodes"] == 6 and summary["config"]["worlds"] == 4
     outcomes = summary["outcomes"]
-    assert sum(outcomes[name]["count"] for name in ("success", "indetermination", "fail")) == 4
+    assert sum(outcomes[name]["count"] for name in ("success", "indetermination", "fail")) == 6
     assert all(0.0 <= row["ci95_percent"][0] <= row["percent"] <= row["ci95_percent"][1] <= 100.0
                for row in outcomes.values())  # fmt: skip
-    assert summary["thresholds"] == {"interpenetration_speed": 0.5, "snatch_speed": 1.0, "contact_force": 0.0}
+    assert summary["thresholds"] == {"interpenetration_speed": 0.5, "snatch_speed": 1.0, "contact_force": 0.0,
+                                     "speed_window": 0.1}  # fmt: skip
     assert summary["config"]["policy"] == "scripted" and summary["config"]["episode_length"] == 40
-    # 40 steps are too short for a handover: every world times out at its last step
-    assert summary["endings"] == {"timeout": 4}
-    assert "| fail | 4 | 100.0 |" in (run_dir / "eval.md").read_text()
+    # 40 steps are too short for a handover: every episode times out at its last step
+    assert summary["endings"] == {"timeout": 6}
+    assert "| fail | 6 | 100.0 |" in (run_dir / "eval.md").read_text()
 
     tables = read_tables(run_dir / "eval.mcap")
     episodes, distances = tables["episodes"], tables["distances"]
-    assert list(episodes["world"]) == [0, 1, 2, 3] and list(episodes["outcome"]) == ["fail"] * 4
-    assert list(episodes["length"]) == [40] * 4
-    assert (episodes["max_speed_touching_giver"] >= 0).all() and (episodes["overflow_steps"] == 0).all()
-    # one row per step before the ending one, each with every world's distances
-    assert list(distances["step"]) == list(range(39))
-    assert all(list(worlds) == [0, 1, 2, 3] for worlds in distances["world"])
-    assert all(len(d) == 4 and min(d) > 0 for d in distances["d"])
+    # each world's first quota episodes: 2, 2, 1, 1
+    assert list(zip(episodes["world"], episodes["episode"], strict=True)) == [(0, 0), (0, 1), (1, 0), (1, 1),
+                                                                              (2, 0), (3, 0)]  # fmt: skip
+    assert list(episodes["outcome"]) == ["fail"] * 6 and list(episodes["length"]) == [40] * 6
+    assert (episodes["max_speed_touching_giver"] >= 0).all()
+    assert ((0 <= episodes["overflow_steps"]) & (episodes["overflow_steps"] <= 3 * 40)).all()  # physics steps
+    # one row per step from the reset (t = 0) to the step before each episode's end; worlds 2 and 3 stop
+    # after their one episode, worlds 0 and 1 start their second at step 40
+    assert list(distances["step"]) == list(range(80))
+    assert [list(w) for w in distances["world"]] == [[0, 1, 2, 3]] * 40 + [[0, 1]] * 40
+    assert [list(t) for t in distances["t"]] == [[t] * 4 for t in range(40)] + [[t] * 2 for t in range(40)]
+    assert [list(k) for k in distances["episode"]] == [[0] * 4] * 40 + [[1] * 2] * 40
+    assert all(min(d) > 0 for d in distances["hand_total"]) and all(min(d) > 0 for d in distances["target_total"])
+    assert all(len(g) == len(w) for g, w in zip(distances["grasped"], distances["world"], strict=True))
     assert "versions" in read_metadata(run_dir / "eval.mcap")
+
+
+@pytest.mark.slow
+def test_per_episode_distances_are_read_back_in_order(scripted_run):
+    from handover.report import episode_distances
+
+    series = episode_distances(scripted_run[0] / "eval.mcap", outcomes=("fail",))
+    assert sorted(series) == [(0, 0), (0, 1), (1, 0), (1, 1), (2, 0), (3, 0)]
+    assert all(s.shape == (40, 4) and (s[:, :3] > 0).all() for s in series.values())
+    assert all((np.diff(s[:, 3]) >= 0).all() for s in series.values())  # the grasp flag is sticky
+    assert episode_distances(scripted_run[0] / "eval.mcap") == {}  # no §9 success
+
+
+@pytest.mark.slow
+def test_recording_opens_with_every_body_animated(scripted_run):
+    from pxr import Usd, UsdGeom, UsdPhysics
+
+    path = scripted_run[0] / "recording" / "recording.usdc"
+    stage = Usd.Stage.Open(str(path))
+    assert stage.GetDefaultPrim().GetPath() == "/World" and UsdGeom.GetStageUpAxis(stage) == UsdGeom.Tokens.z
+    assert (stage.GetStartTimeCode(), stage.GetEndTimeCode()) == (0, 79)  # world 0's two episodes
+    assert stage.GetTimeCodesPerSecond() == pytest.approx(275 / 3)
+    bodies = [p for p in Usd.PrimRange(stage.GetPrimAtPath("/World/env_0")) if p.HasAPI(UsdPhysics.RigidBodyAPI)]
+    names = {str(p.GetPath()).split("/")[3] for p in bodies}
+    assert names == {"giver", "receiver", "object"} and len(bodies) > 50
+    assert all(UsdGeom.Xformable(p).GetTimeSamples() == list(range(80)) for p in bodies)
+    assert not stage.GetPrimAtPath("/World/env_1")  # record=1
+    assert list(stage.GetPrimAtPath("/World/env_0").GetCustomDataByKey("episode_outcomes")) == ["fail", "fail"]
+    # the giver holds the object at the reset: its centre is near the giver palm
+    obj, palm = (UsdGeom.Xformable(stage.GetPrimAtPath(f"/World/env_0/{p}")).ComputeLocalToWorldTransform(0)
+                 for p in ("object", "giver/hand/palm"))  # fmt: skip
+    assert (obj.ExtractTranslation() - palm.ExtractTranslation()).GetLength() < 0.15
 
 
 class _ObsOnlyEnv(VecEnv):
@@ -88,10 +139,12 @@ def test_fitting_checkpoint_is_evaluated(tmp_path):
 
     cfg = compose_evaluate(*SMALL, f"checkpoint={tmp_path}")  # a run dir: its latest model_<it>.pt
     _save_checkpoint(cfg, 17, tmp_path / "model_0.pt")
-    summary = run_evaluation(cfg, tmp_path)
+    summary = run_evaluation(cfg, tmp_path / "eval")
     assert summary["episodes"] == 4 and summary["config"]["policy"] == "checkpoint"
-    assert (tmp_path / "eval.json").exists() and (tmp_path / "eval.md").exists()
-    assert len(read_tables(tmp_path / "eval.mcap")["episodes"]["world"]) == 4
+    assert (tmp_path / "eval" / "eval.json").exists() and (tmp_path / "eval" / "eval.md").exists()
+    assert len(read_tables(tmp_path / "eval" / "eval.mcap")["episodes"]["world"]) == 4
+    with pytest.raises(FileExistsError, match=r"already holds eval\.json, eval\.md, eval\.mcap"):
+        run_evaluation(cfg, tmp_path / "eval")  # refused before anything is built
 
 
 @pytest.mark.slow

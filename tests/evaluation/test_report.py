@@ -1,5 +1,6 @@
 """``python -m handover.report``: reward curves per reward type from real metrics MCAP files."""
 
+import json
 import struct
 import subprocess
 import sys
@@ -8,8 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from handover.logging import McapMetricsWriter
-from handover.report import band, reward_curve, reward_figure, reward_type
+from handover.logging import McapFile, McapMetricsWriter
+from handover.report import (
+    approach,
+    band,
+    distance_figure,
+    episode_distances,
+    reward_curve,
+    reward_figure,
+    reward_type,
+)
 
 REPO_DIR = Path(__file__).resolve().parents[2]
 
@@ -49,13 +58,71 @@ def test_one_panel_per_reward_type(runs):
     assert len(fig.axes[0].collections) == 1  # the band
 
 
-def test_cli_writes_a_png(runs, tmp_path):
-    out = tmp_path / "figs" / "curves.png"
-    result = subprocess.run([sys.executable, "-m", "handover.report", *map(str, runs), "--out", str(out)],
-                            cwd=REPO_DIR, capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert result.returncode == 0, result.stderr[-2000:]
-    assert "panels DQ, EULER from 3 runs" in result.stdout
-    data = out.read_bytes()
+def png_size(path: Path) -> tuple[int, int]:
+    data = path.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n" and data[12:16] == b"IHDR"
-    width, height = struct.unpack(">II", data[16:24])
-    assert (width, height) == (2 * 4.5 * 120, 3.5 * 120)
+    return struct.unpack(">II", data[16:24])
+
+
+def write_eval(path: Path, distance: str, rotation_end: float) -> None:
+    """An eval.mcap as handover.evaluate writes it: two successes whose hand rotation goes 1 -> rotation_end
+    and hand translation 0.5 -> 0.25 from reset to the grasp (steps 8 and 18 of 11 and 21), then both rise
+    (the carry: not Fig. 7's); one fail (rotation 1 -> 0, ignored)."""
+    episodes = [{"world": 0, "episode": 0, "outcome": "success"}, {"world": 0, "episode": 1, "outcome": "fail"},
+                {"world": 1, "episode": 0, "outcome": "indetermination"}]  # fmt: skip
+    lengths, ends = {(0, 0): 11, (0, 1): 5, (1, 0): 21}, {(0, 0): rotation_end, (0, 1): 0.0, (1, 0): rotation_end}
+    rows, start = [], {(0, 0): 0, (0, 1): 11, (1, 0): 0}
+    for step in range(21):
+        live = [(w, k) for (w, k), n in lengths.items() if start[(w, k)] <= step < start[(w, k)] + n]
+        t = [step - start[key] for key in live]
+        grasp = [lengths[key] - 3 for key in live]
+        rot = [1.0 + (ends[key] - 1.0) * ti / g if ti <= g else 2.0 for key, ti, g in zip(live, t, grasp, strict=True)]
+        translation = [0.5 * (1 - ti / (2 * g)) if ti <= g else 0.5 for ti, g in zip(t, grasp, strict=True)]
+        rows.append({"step": step, "world": [w for w, _ in live], "episode": [k for _, k in live], "t": t,
+                     "grasped": [ti >= g for ti, g in zip(t, grasp, strict=True)],
+                     "hand_total": [tr + r for tr, r in zip(translation, rot, strict=True)],
+                     "hand_translation": translation, "hand_rotation": rot, "target_total": [3.0] * len(t),
+                     "target_translation": [1.0] * len(t), "target_rotation": [2.0] * len(t)})  # fmt: skip
+    metadata = {"config": {"yaml": f"reward:\n  distance: {distance}\n"}}
+    with McapFile(path, metadata=metadata) as mcap:
+        mcap.write_rows("episodes", episodes)
+        mcap.write_rows("distances", rows)
+
+
+@pytest.fixture
+def evals(tmp_path) -> Path:
+    root = tmp_path / "tables"
+    write_eval(root / "0_dq" / "prism-none" / "eval.mcap", "dq", rotation_end=0.5)
+    write_eval(root / "1_euler" / "prism-none" / "eval.mcap", "euler", rotation_end=1.2)
+    return root
+
+
+def test_distance_minimisation_per_reward_type(evals):
+    series = episode_distances(evals / "0_dq" / "prism-none" / "eval.mcap")
+    assert sorted(series) == [(0, 0), (1, 0)] and [len(series[k]) for k in sorted(series)] == [11, 21]
+    np.testing.assert_allclose(series[(1, 0)][[0, 18, -1], 2], [1.0, 0.5, 2.0])
+    assert len(approach(series[(1, 0)])) == 19 and approach(series[(1, 0)])[-1, 3] == 1  # up to the grasp
+    target = episode_distances(evals / "0_dq" / "prism-none" / "eval.mcap", frame="target")
+    np.testing.assert_allclose(target[(0, 0)][:, :3], [[3.0, 1.0, 2.0]] * 11)
+    fig, reductions = distance_figure(sorted(evals.rglob("eval.mcap")))
+    assert reductions["dq"]["rotation"] == pytest.approx(0.5) and reductions["dq"]["episodes"] == 2
+    assert reductions["euler"]["rotation"] == pytest.approx(-0.2)  # increased, as the paper's EULER agent
+    assert reductions["dq"]["translation"] == pytest.approx(0.5)  # 0.5 -> 0.25 at the grasp
+    titles = [ax.get_title() for ax in fig.axes]
+    assert titles == ["DQ: global", "DQ: translation (-50 %)", "DQ: rotation (-50 %)",
+                      "EULER: global", "EULER: translation (-50 %)", "EULER: rotation (+20 %)"]  # fmt: skip
+
+
+def test_cli_writes_both_figures_and_never_overwrites(runs, evals, tmp_path):
+    out = tmp_path / "figs"
+    command = [sys.executable, "-m", "handover.report", *map(str, runs), str(evals), "--out-dir", str(out)]
+    result = subprocess.run(command, cwd=REPO_DIR, capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr[-2000:]
+    assert "reward_curves.png: panels DQ, EULER" in result.stdout
+    assert "distance_minimisation.png: panels DQ: global" in result.stdout
+    assert png_size(out / "reward_curves.png") == (2 * 4.5 * 120, 3.5 * 120)
+    assert png_size(out / "distance_minimisation.png") == (13.5 * 120, 2 * 3.2 * 120)
+    summary = json.loads((out / "distance_minimisation.json").read_text())
+    assert summary["relative_reduction"]["dq"]["rotation"] == pytest.approx(0.5)
+    again = subprocess.run(command, cwd=REPO_DIR, capture_output=True, text=True, timeout=120)
+    assert again.returncode != 0 and "already holds reward_curves.png, distance_minimisation.png" in again.stderr

@@ -165,8 +165,9 @@ def test_torch_views_share_memory_and_survive_steps_and_resets(scene):
 def test_config_rejects_unknown_keys_and_builds_nested_sections():
     from handover.sim.config import DriveConfig, SimConfig, SolverConfig, from_dict
 
-    cfg = from_dict(SimConfig, {"solver": {"nconmax": 77}, "hand_drive": {"stiffness": 1, "damping": 2, "effort": 3}})
+    drive = {"stiffness": 1, "damping": 2, "effort": 3}
+    cfg = from_dict(SimConfig, {"solver": {"nconmax": 77}, "receiver_hand_drive": drive})
     assert isinstance(cfg.solver, SolverConfig) and cfg.solver.nconmax == 77
-    assert isinstance(cfg.hand_drive, DriveConfig) and cfg.hand_drive.effort == 3
+    assert isinstance(cfg.receiver_hand_drive, DriveConfig) and cfg.receiver_hand_drive.effort == 3
     with pytest.raises(ValueError, match=r"unknown SolverConfig keys \['ncon_max'\]; allowed: .*'nconmax'"):
         from_dict(SimConfig, {"solver": {"ncon_max": 1}})

@@ -6,10 +6,7 @@ import torch
 
 from ._helpers import env_cfg
 
-WORLDS = 16
-STEPS = 600
-"""Twice the paper's 275: the drive gains cap finger closing at about 0.8 rad/s and the tool at
-about 0.4 m/s, so even a direct controller needs most of 275 steps (docs/task.md)."""
+WORLDS = 32
 
 
 def test_scripted_receiver_hands_the_prism_over():
@@ -17,7 +14,8 @@ def test_scripted_receiver_hands_the_prism_over():
     from handover.scripted import run_scripted
     from handover.task import make_env
 
-    env = make_env(env_cfg(num_envs=WORLDS, episode_length=STEPS, bank_size=256))
+    env = make_env(env_cfg(num_envs=WORLDS, bank_size=256))  # the task's 275-step (3 s) episode
+    assert env.max_episode_length == 275
     views, sim = env.task_views(), env.scene.torch_views()
     hand = env.scene.giver.hand_coords
     grip = torch.tensor([env.cfg.object.giver_hand_target.get(n, 0.0) for n in HAND_JOINTS])
@@ -38,8 +36,8 @@ def test_scripted_receiver_hands_the_prism_over():
         grasped_before.copy_(views["grasped"])
 
     rates = run_scripted(env, on_step=check_giver_hand)
-    print(f"scripted receiver, prism, {WORLDS} worlds, {STEPS} steps: {rates}")
+    print(f"scripted receiver, prism, {WORLDS} worlds, 275 steps: {rates}")
     assert max(opened) > 0  # the open branch was checked at all
-    # A random policy never completes a handover. Measured (seed 0, CPU): success 4/16, grasp 13/16;
-    # most failures are grasp poses out of the Gen3's reach from its base (docs/task.md).
-    assert rates["success"] >= 3 / WORLDS and rates["grasp"] >= 0.5
+    # A random policy never completes a handover (the grasp alone needs the thumb and a finger on the
+    # object). Measured (seed 0, CPU): success 28/32, grasp 32/32; 81 % over 64 worlds (docs/task.md).
+    assert rates["success"] >= 0.5 and rates["grasp"] >= 0.8
