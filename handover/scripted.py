@@ -174,14 +174,11 @@ def _relative(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
 
 def main(argv: list[str] | None = None) -> None:
     import warp as wp
-    from hydra import compose, initialize_config_dir
 
-    from handover.sim.config import CONF_DIR
+    from handover.sim.config import compose_config
     from handover.task import make_env
 
-    overrides = list(sys.argv[1:] if argv is None else argv)
-    with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
-        cfg = compose("train", overrides=overrides)
+    cfg = compose_config(sys.argv[1:] if argv is None else argv)
     if str(cfg.sim.device).startswith("cuda") and not wp.is_cuda_available():
         cfg.sim.device = "cpu"
     if cfg.num_envs is not None:

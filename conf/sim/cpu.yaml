@@ -1,25 +1,7 @@
 # Warp CPU device: tests, debugging, the training fallback without a GPU.
-# Mirrors handover.sim.config.SimConfig; MuJoCo-Warp solver options under `solver`.
+# Mirrors handover.sim.config.SimConfig; the physics (dt, solver, drives) is conf/shared/physics.yaml.
+defaults:
+  - /shared/physics@_here_
+  - _self_
 device: cpu
 num_envs: 4
-dt: 0.0036363636363636364   # 1/275 s (TASK.md §2)
-substeps: 3
-use_graph: true
-solver:
-  solver: newton
-  integrator: implicitfast
-  cone: elliptic
-  impratio: 10.0
-  iterations: 20
-  ls_iterations: 10
-  njmax: 300
-  nconmax: 120
-# PD drives [N·m/rad, N·m·s/rad, N·m]: the code's PhysX stiffness and effort; damping retuned for
-# MuJoCo-Warp (docs/deviations.md). The receiver's targets are measured angles + increments, so a joint
-# moves at about stiffness/damping x increment per second: the code's damping (arm 40, hand 0.1) capped
-# the tool at ~0.4 m/s and finger closing at ~0.8 rad/s. The giver arm keeps the code's gains; the giver
-# hand only holds and then opens to a fixed pose: damped, it opens without flinging the 0.25 g object.
-receiver_arm_drive: {stiffness: 800.0, damping: 10.0, effort: 87.0}
-receiver_hand_drive: {stiffness: 3.0, damping: 0.03, effort: 0.5}
-giver_arm_drive: {stiffness: 800.0, damping: 40.0, effort: 87.0}
-giver_hand_drive: {stiffness: 3.0, damping: 2.0, effort: 0.5}

@@ -13,9 +13,7 @@ import json
 import time
 from pathlib import Path
 
-import yaml
-
-from handover.sim.config import CONF_DIR
+from handover.sim.config import compose_config
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -33,21 +31,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--output", default=None, help="write the results as JSON to this path")
 
 
-def _config(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
-    def group(name: str, value: str) -> dict:
-        return yaml.safe_load((CONF_DIR / name / f"{value}.yaml").read_text())
-
-    task = group("task", "default")
+def _config(args: argparse.Namespace, worlds: int, graph: bool):
+    overrides = [f"sim={args.sim}", f"object={args.object}", f"reward={args.reward}",
+                 f"perturbation={args.perturbation}", f"sim.num_envs={worlds}", f"sim.use_graph={graph}"]  # fmt: skip
     if args.bank_size is not None:
-        task["bank_size"] = args.bank_size
-    return {
-        "sim": {**group("sim", args.sim), "num_envs": worlds, "use_graph": graph},
-        "scene": group("scene", "default"),
-        "object": group("object", args.object),
-        "reward": group("reward", args.reward),
-        "perturbation": group("perturbation", args.perturbation),
-        "task": task,
-    }
+        overrides.append(f"task.bank_size={args.bank_size}")
+    return compose_config(overrides)
 
 
 def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:

@@ -13,9 +13,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-import yaml
-
-from handover.sim.config import CONF_DIR
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,15 +28,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run_scene_bench(args: argparse.Namespace) -> list[dict]:
     import warp as wp
 
-    from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
+    from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, compose_config, node_to
     from handover.sim.scene import HandoverScene
 
-    sim_values = yaml.safe_load((CONF_DIR / "sim" / f"{args.sim}.yaml").read_text())
-    scene_cfg = load_yaml(SceneConfig, CONF_DIR / "scene" / "default.yaml")
+    cfg = compose_config([f"sim={args.sim}", f"object={args.object}"])
+    scene_cfg = node_to(SceneConfig, cfg.scene)
     results = []
     for worlds in args.world_counts:
-        sim = from_dict(SimConfig, {**sim_values, "num_envs": worlds, "use_graph": not args.no_graph})
-        obj = load_yaml(ObjectConfig, CONF_DIR / "object" / f"{args.object}.yaml")
+        sim = node_to(SimConfig, cfg.sim, num_envs=worlds, use_graph=not args.no_graph)
+        obj = node_to(ObjectConfig, cfg.object)
         t0 = time.perf_counter()
         scene = HandoverScene(sim, scene_cfg, obj)
         q = scene.home_joint_q()

@@ -14,7 +14,6 @@ from handover.kernels.config import (
     ContactWeightsConfig,
     RewardConfig,
     contact_layout,
-    load_reward_config,
 )
 from handover.kernels.contacts import (
     aggregate_contacts,
@@ -123,7 +122,6 @@ __all__ = [
     "launch_compute_pose_distances",
     "launch_compute_reward_distances",
     "launch_reset_reward_state",
-    "load_reward_config",
     "pose_distance",
     "pose_error",
     "quat_conjugate",

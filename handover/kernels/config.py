@@ -163,15 +163,6 @@ def _from_mapping(cls: type, values: Mapping[str, Any], prefix: str) -> Any:
     return cls(**dict(values))
 
 
-def load_reward_config(path: str) -> RewardConfig:
-    """Read one ``conf/reward/<name>.yaml`` file into a validated :class:`RewardConfig`."""
-    import yaml  # only needed here; keeps the module importable without PyYAML
-
-    with open(path, encoding="utf-8") as stream:
-        values = yaml.safe_load(stream) or {}
-    return RewardConfig.from_dict(values)
-
-
 def contact_layout(cfg: RewardConfig, sensor_classes: Sequence[str]) -> tuple[np.ndarray, np.ndarray]:
     """Per-sensor weights (in micro-units) and thumb mask for a sensor layout.
 

@@ -8,9 +8,12 @@ from __future__ import annotations
 
 import dataclasses
 import typing
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TypeVar
+
+from omegaconf import DictConfig, OmegaConf
 
 T = TypeVar("T")
 
@@ -122,12 +125,21 @@ class SceneConfig:
     """Receiver hand joint angles [rad] at the start (others 0)."""
 
 
-def load_yaml(cls: type[T], path) -> T:
-    """Build a config dataclass from one YAML file of ``conf/`` (used by tests and tools)."""
-    import yaml
+def compose_config(overrides: Sequence[str] = (), config_name: str = "train") -> DictConfig:
+    """``conf/<config_name>.yaml`` composed by Hydra with ``overrides`` (e.g. ``["sim=cpu", "object=cylinder"]``).
 
-    with open(path) as f:
-        return from_dict(cls, yaml.safe_load(f))
+    For tools and tests outside a Hydra app: the presets share fragments through Hydra defaults lists
+    (``conf/shared/``), so a group file read on its own is not the whole preset.
+    """
+    from hydra import compose, initialize_config_dir
+
+    with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
+        return compose(config_name, overrides=list(overrides))
+
+
+def node_to(cls: type[T], node: DictConfig, **overrides: Any) -> T:
+    """One composed config node (``cfg.sim``, ``cfg.scene``, ...) as its dataclass, with ``overrides``."""
+    return from_dict(cls, {**OmegaConf.to_container(node, resolve=True), **overrides})
 
 
 def from_dict(cls: type[T], values: dict[str, Any] | None) -> T:

@@ -17,15 +17,16 @@ import warp as wp
 import yaml
 
 from handover.assets.robots import HAND_JOINTS
-from handover.sim.config import CONF_DIR, ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
+from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, compose_config, node_to
 
 
 def calibrate_giver_grasp(obj: ObjectConfig, *, squeeze: float, seconds: float, rounds: int) -> dict:
     """Settle the grasp ``rounds`` times; returns the new ObjectConfig fields and each round's drift [m]."""
     from handover.sim.scene import HandoverScene
 
-    sim = from_dict(SimConfig, {**yaml.safe_load((CONF_DIR / "sim" / "cpu.yaml").read_text()), "num_envs": 1})
-    scene = HandoverScene(sim, load_yaml(SceneConfig, CONF_DIR / "scene" / "default.yaml"), obj)
+    cfg = compose_config(["sim=cpu"])
+    sim = node_to(SimConfig, cfg.sim, num_envs=1)
+    scene = HandoverScene(sim, node_to(SceneConfig, cfg.scene), obj)
     if not obj.giver_hand_target:  # keep existing targets so that a rerun converges instead of creeping
         obj.giver_hand_target = {n: round(q + squeeze if n[-1] in "123" else q, 4) for n, q in obj.giver_hand_q.items()}
     views = scene.torch_views()
@@ -60,7 +61,7 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--seconds", type=float, default=1.0, help="settling time per round [s]")
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args(argv)
-    obj = load_yaml(ObjectConfig, CONF_DIR / "object" / f"{args.object}.yaml")
+    obj = node_to(ObjectConfig, compose_config([f"object={args.object}"]).object)
     result = calibrate_giver_grasp(obj, squeeze=args.squeeze, seconds=args.seconds, rounds=args.rounds)
     print(yaml.safe_dump(result, default_flow_style=None, sort_keys=False, width=120))
 

@@ -103,14 +103,10 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> None:
-    from hydra import compose, initialize_config_dir
-
-    from handover.sim.config import CONF_DIR
+    from handover.sim.config import compose_config
 
     args, overrides = parser().parse_known_args(sys.argv[1:] if argv is None else argv)
-    with initialize_config_dir(str(CONF_DIR), version_base="1.3"):
-        cfg = compose("train", overrides=["sim=cpu", *overrides])
-    report_reach(env_config(cfg), args)
+    report_reach(env_config(compose_config(["sim=cpu", *overrides])), args)
 
 
 if __name__ == "__main__":

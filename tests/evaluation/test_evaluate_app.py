@@ -9,12 +9,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig, OmegaConf
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
 from handover.logging import read_metadata, read_tables
+from handover.sim.config import compose_config
 
 REPO_DIR = Path(__file__).resolve().parents[2]
 SMALL = ["sim=cpu", "episodes=4", "task.episode_length=40", "task.bank_size=64"]
@@ -22,8 +22,7 @@ SMALL = ["sim=cpu", "episodes=4", "task.episode_length=40", "task.bank_size=64"]
 
 
 def compose_evaluate(*overrides: str) -> DictConfig:
-    with initialize_config_dir(config_dir=str(REPO_DIR / "conf"), version_base="1.3"):
-        return compose("evaluate", overrides=list(overrides))
+    return compose_config(overrides, "evaluate")
 
 
 SEVERAL = ["sim=cpu", "episodes=6", "max_worlds=4", "task.episode_length=40", "task.bank_size=64", "record=1"]

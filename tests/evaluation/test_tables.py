@@ -4,19 +4,18 @@ import json
 from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from handover.logging import McapMetricsWriter
+from handover.sim.config import compose_config
 from handover.tables import run_tables
-from tests.evaluation.test_evaluate_app import REPO_DIR, _save_checkpoint
+from tests.evaluation.test_evaluate_app import _save_checkpoint
 
 RUN = ["sim=cpu", "task.episode_length=40", "task.bank_size=64"]
 
 
 def compose_app(name: str, *overrides: str):
-    with initialize_config_dir(config_dir=str(REPO_DIR / "conf"), version_base="1.3"):
-        return compose(name, overrides=list(overrides))
+    return compose_config(overrides, name)
 
 
 def make_run(run_dir: Path, reward: str) -> Path:

@@ -1,10 +1,8 @@
 """RewardConfig: the YAML presets, validation errors, and conversion to the Warp parameter structs."""
 
 from dataclasses import asdict, fields
-from pathlib import Path
 
 import pytest
-import yaml
 from omegaconf import OmegaConf
 
 from handover.kernels import (
@@ -12,21 +10,18 @@ from handover.kernels import (
     RewardConfig,
     contact_layout,
     distance_params_from_config,
-    load_reward_config,
     reward_params_from_config,
 )
-
-CONF = Path(__file__).resolve().parents[2] / "conf" / "reward"
+from handover.sim.config import compose_config
 
 
 @pytest.mark.parametrize("name", ["dq", "euler", "matrix"])
-def test_yaml_presets_load_and_mirror_the_dataclass(name):
-    """Each preset names its distance and lists exactly the dataclass fields, with the §6 values."""
-    path = CONF / f"{name}.yaml"
-    raw = yaml.safe_load(path.read_text())
+def test_yaml_presets_compose_and_mirror_the_dataclass(name):
+    """Each composed preset names its distance and lists exactly the dataclass fields, with the §6 values."""
+    raw = OmegaConf.to_container(compose_config([f"reward={name}"]).reward, resolve=True)
     assert set(raw) == {f.name for f in fields(RewardConfig)}
     assert set(raw["contact_weights"]) == {f.name for f in fields(ContactWeightsConfig)}
-    cfg = load_reward_config(str(path))
+    cfg = RewardConfig.from_dict(raw)
     assert cfg.distance == name
     assert asdict(cfg) == {**asdict(RewardConfig()), "distance": name}
 
@@ -81,7 +76,7 @@ def test_contact_layout_units_and_thumb_mask():
 def test_structured_config_round_trip():
     """Hydra-style: a structured config merged with a preset converts back to a validated object."""
     schema = OmegaConf.structured(RewardConfig)
-    merged = OmegaConf.merge(schema, OmegaConf.load(CONF / "euler.yaml"), {"mu": 0.5})
+    merged = OmegaConf.merge(schema, compose_config(["reward=euler"]).reward, {"mu": 0.5})
     cfg = OmegaConf.to_object(merged)
     assert isinstance(cfg, RewardConfig) and isinstance(cfg.contact_weights, ContactWeightsConfig)
     assert (cfg.distance, cfg.mu) == ("euler", 0.5)

@@ -12,16 +12,13 @@ WORLDS = 4
 
 
 def _configs(object_name: str = "prism", **sim_overrides):
-    import yaml
+    from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, compose_config, node_to
 
-    from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict, load_yaml
-
-    sim_values = yaml.safe_load((CONF / "sim" / "cpu.yaml").read_text())
-    sim_values.update(num_envs=WORLDS, **sim_overrides)
+    cfg = compose_config(["sim=cpu", f"object={object_name}"])
     return (
-        from_dict(SimConfig, sim_values),
-        load_yaml(SceneConfig, CONF / "scene" / "default.yaml"),
-        load_yaml(ObjectConfig, CONF / "object" / f"{object_name}.yaml"),
+        node_to(SimConfig, cfg.sim, num_envs=WORLDS, **sim_overrides),
+        node_to(SceneConfig, cfg.scene),
+        node_to(ObjectConfig, cfg.object),
     )
 
 

@@ -1,10 +1,12 @@
-"""Seeded, reproducible envs: one seed replays bit for bit, through a dict or a Hydra config."""
+"""Seeded, reproducible envs: one seed replays bit for bit, through a plain dict or an OmegaConf node."""
 
 from __future__ import annotations
 
 import torch
 
-from ._helpers import CONF, env_cfg
+from handover.sim.config import compose_config
+
+from ._helpers import env_cfg
 
 STEPS = 50
 
@@ -18,16 +20,12 @@ def _rollout(env, actions: torch.Tensor) -> list[torch.Tensor]:
 
 
 def test_same_seed_same_first_steps_other_seed_differs(rng):
-    from hydra import compose, initialize_config_dir
-
     from handover.task import make_env
 
     actions = torch.as_tensor(rng.uniform(-1.0, 1.0, (STEPS, 2, 9)), dtype=torch.float32)
     first = _rollout(make_env(env_cfg(num_envs=2, seed=3)), actions)
-    # The same seed through conf/train.yaml (as the training app calls it), with the critic group on.
-    with initialize_config_dir(str(CONF), version_base="1.3"):
-        cfg = compose("train", overrides=["sim=cpu", "sim.num_envs=2", "seed=3", "task.bank_size=128",
-                                          "task.critic_obs=true"])  # fmt: skip
+    # The same seed through the OmegaConf node (as the training app passes it), with the critic group on.
+    cfg = compose_config(["sim=cpu", "sim.num_envs=2", "seed=3", "task.bank_size=128", "task.critic_obs=true"])
     env = make_env(cfg)
     assert env.cfg.task.log_interval == cfg.agent.num_steps_per_env
     critic = env.get_observations()["critic"]

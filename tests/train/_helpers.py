@@ -8,8 +8,9 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
+
+from handover.sim.config import compose_config
 
 REPO_DIR = Path(__file__).resolve().parents[2]
 CONF_DIR = REPO_DIR / "conf"
@@ -47,8 +48,7 @@ def check_ok(result: subprocess.CompletedProcess) -> subprocess.CompletedProcess
 
 def compose_train(*overrides: str) -> DictConfig:
     """The app's composed config for ``overrides``, as Hydra gives it to ``handover.train.train``."""
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        return compose("train", overrides=list(overrides))
+    return compose_config(overrides)
 
 
 def assert_iterations(table: dict[str, np.ndarray], iterations: list[int]) -> None:
