@@ -71,8 +71,9 @@ def episode_quota(episodes: int, worlds: int):
     return episodes // worlds + (torch.arange(worlds) < episodes % worlds).long()
 
 
-def _write_new(path: Path, text: str) -> None:
-    with path.open("x") as f:  # never overwrite
+def write_new(path: Path, text: str) -> None:
+    """Write ``text`` to a new file; an existing ``path`` raises FileExistsError (nothing is overwritten)."""
+    with path.open("x") as f:
         f.write(text)
 
 
@@ -156,10 +157,10 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
                          "speed_window_steps": tracker.window_steps}  # fmt: skip
     summary["episode_records"] = [{**asdict(r), "outcome": classify_episode(r, thresholds)} for r in records]
     run_dir.mkdir(parents=True, exist_ok=True)
-    _write_new(run_dir / "eval.json", json.dumps(summary, indent=2))
+    write_new(run_dir / "eval.json", json.dumps(summary, indent=2))
     title = f"Evaluation: {cfg.policy} on {cfg.object.name}, perturbation {cfg.perturbation.name}"
     table = markdown_table(summary, title)
-    _write_new(run_dir / "eval.md", table)
+    write_new(run_dir / "eval.md", table)
     metadata = {**run_metadata(), "config": {"yaml": OmegaConf.to_yaml(cfg, resolve=True)}}
     with McapFile(run_dir / "eval.mcap", metadata=metadata) as mcap:
         mcap.write_rows("episodes", summary["episode_records"])

@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from handover.evaluate import write_new
 from handover.evaluation import DISTANCE_PARTS
 from handover.logging import metrics_files, read_metadata, read_metrics, read_tables
 
@@ -193,8 +194,8 @@ def write_figures(dirs: list[Path], out_dir: Path) -> dict[str, list[str]]:
         fig, reductions = distance_figure(eval_files)
         panels["distance_minimisation.png"] = [ax.get_title() for ax in fig.axes]
         _save(fig, out_dir / "distance_minimisation.png")
-        with (out_dir / "distance_minimisation.json").open("x") as f:
-            json.dump({"relative_reduction": reductions, "eval_files": list(map(str, eval_files))}, f, indent=2)
+        summary = {"relative_reduction": reductions, "eval_files": list(map(str, eval_files))}
+        write_new(out_dir / "distance_minimisation.json", json.dumps(summary, indent=2))
     return panels
 
 

@@ -116,7 +116,7 @@ def markdown_tables(runs: list[dict], results: dict, thresholds: dict) -> str:
 
 def run_tables(cfg: DictConfig, out_dir: Path) -> dict:
     """Evaluate every run on every cell into ``out_dir``; write ``tables.md`` and ``tables.json`` (returned)."""
-    from handover.evaluate import run_evaluation
+    from handover.evaluate import run_evaluation, write_new
 
     run_dirs = [Path(to_absolute_path(str(r))) for r in cfg.runs]
     if not run_dirs:
@@ -138,10 +138,8 @@ def run_tables(cfg: DictConfig, out_dir: Path) -> dict:
                 "cells": [{"run": name, "object": obj, "perturbation": pert, "eval_dir": f"{name}/{obj}-{pert}",
                            "episodes": s["episodes"], "outcomes": s["outcomes"], "endings": s["endings"]}
                           for (name, obj, pert), s in results.items()]}  # fmt: skip
-    with (out_dir / "tables.md").open("x") as f:
-        f.write(table)
-    with (out_dir / "tables.json").open("x") as f:
-        json.dump(document, f, indent=2)
+    write_new(out_dir / "tables.md", table)
+    write_new(out_dir / "tables.json", json.dumps(document, indent=2))
     print(table)
     return document
 

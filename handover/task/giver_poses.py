@@ -88,12 +88,14 @@ def solve_palm_ik(
     noise: float,
     iterations: int,
     rng_seed: int,
+    position_tolerance: float,
+    rotation_tolerance: float,
 ) -> tuple[np.ndarray, ...]:
     """Batched IK of the palm to K target poses (``newton.ik.IKSolver``: Levenberg-Marquardt, analytic Jacobian,
     position + rotation + joint-limit objectives; seeds: ``seed_q`` and noisy copies).
 
-    Returns the arm joints (K, dof), the reached palm poses (K, 7) and whether each solution is within the
-    joint limits (K,).
+    Returns the arm joints (K, dof), the reached palm poses (K, 7) and whether each solution converged (K,):
+    within ``position_tolerance`` [m] and ``rotation_tolerance`` [rad] of its target and within the joint limits.
     """  # fmt: skip
     palm = _index(model.body_label, "palm")
     arm = arm_coords(model, robot)
@@ -120,7 +122,10 @@ def solve_palm_ik(
     reached = solver.body_q.numpy()[rows, palm]
     q = q_out.numpy()[:, arm]
     lower, upper = model.joint_limit_lower.numpy()[arm], model.joint_limit_upper.numpy()[arm]
-    return q, reached, np.all((q >= lower) & (q <= upper), axis=1)
+    position_error = np.linalg.norm(reached[:, :3] - target_p, axis=1)
+    rotation_error = (Rotation.from_quat(reached[:, 3:]) * target_r.inv()).magnitude()
+    converged = (position_error <= position_tolerance) & (rotation_error <= rotation_tolerance)
+    return q, reached, converged & np.all((q >= lower) & (q <= upper), axis=1)
 
 
 def build_giver_pose_bank(scene: HandoverScene, task: TaskConfig, seed: int) -> GiverPoseBank:
@@ -137,14 +142,11 @@ def build_giver_pose_bank(scene: HandoverScene, task: TaskConfig, seed: int) -> 
     offset = rng.uniform(-1.0, 1.0, (k, 6)) * np.array([*task.giver_position_range, *task.giver_rotation_range])
     target_p = home_palm[:3] + offset[:, :3]
     target_r = Rotation.from_euler("xyz", offset[:, 3:]) * Rotation.from_quat(home_palm[3:])
-    q, reached, in_limits = solve_palm_ik(model, GIVER, scene.scene_cfg.giver_home_q, target_p, target_r,
-                                          seeds=task.bank_ik_seeds, noise=task.bank_ik_noise,
-                                          iterations=task.bank_ik_iterations, rng_seed=seed)  # fmt: skip
-    position_error = np.linalg.norm(reached[:, :3] - target_p, axis=1)
-    rotation_error = (Rotation.from_quat(reached[:, 3:]) * target_r.inv()).magnitude()
-    accept = (
-        (position_error <= task.bank_position_tolerance) & (rotation_error <= task.bank_rotation_tolerance) & in_limits
-    )
+    q, reached, accept = solve_palm_ik(model, GIVER, scene.scene_cfg.giver_home_q, target_p, target_r,
+                                       seeds=task.bank_ik_seeds, noise=task.bank_ik_noise,
+                                       iterations=task.bank_ik_iterations, rng_seed=seed,
+                                       position_tolerance=task.bank_position_tolerance,
+                                       rotation_tolerance=task.bank_rotation_tolerance)  # fmt: skip
     if not accept.any():
         raise RuntimeError(f"no giver reset pose of {k} converged; check the reset box and giver_home_q")
 

@@ -49,12 +49,11 @@ class ReceiverIK:
     def solve(self, palm_p: np.ndarray, palm_r: Rotation) -> tuple[np.ndarray, np.ndarray]:
         """Arm joints (K, 7) for K palm poses, and whether each is reached within the tolerances."""
         a = self.args
-        q, reached, in_limits = solve_palm_ik(self.model, RECEIVER, self.env.scene.receiver_start_q, palm_p, palm_r,
-                                              seeds=a.seeds, noise=a.noise, iterations=a.iterations,
-                                              rng_seed=self.env.seed)  # fmt: skip
-        position_error = np.linalg.norm(reached[:, :3] - palm_p, axis=1)
-        rotation_error = (Rotation.from_quat(reached[:, 3:]) * palm_r.inv()).magnitude()
-        return q, (position_error <= a.position_tolerance) & (rotation_error <= a.rotation_tolerance) & in_limits
+        q, _, reached = solve_palm_ik(self.model, RECEIVER, self.env.scene.receiver_start_q, palm_p, palm_r,
+                                      seeds=a.seeds, noise=a.noise, iterations=a.iterations, rng_seed=self.env.seed,
+                                      position_tolerance=a.position_tolerance,
+                                      rotation_tolerance=a.rotation_tolerance)  # fmt: skip
+        return q, reached
 
     def grasp_reach(self, bank: GiverPoseBank) -> np.ndarray:
         """Whether the hand frame reaches each bank entry's grasp frame, shape (K,)."""
