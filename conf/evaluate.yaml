@@ -7,6 +7,7 @@ defaults:
   - object: prism
   - reward: dq
   - perturbation: none
+  - obs_noise: none
   - task: default
   - agent: default
   - _self_

@@ -5,6 +5,8 @@ defaults:
   - object: prism
   - reward: dq
   - perturbation: none
+  - obs_noise: none
+  - curriculum: none
   - task: default
   - agent: default
   - _self_

@@ -206,6 +206,8 @@ def prepare_reset(
     bank_arm_q: wp.array2d[float],
     bank_object_q: wp.array2d[float],
     bank_offset: wp.array2d[float],
+    bank_draw_order: wp.array[wp.int32],
+    bank_draw_count: wp.array[wp.int32],
     giver_arm_coords: wp.array[wp.int32],
     object_coords: wp.array[wp.int32],
     linear_speed: float,
@@ -220,14 +222,17 @@ def prepare_reset(
     giver_offset: wp.array2d[float],
     giver_velocity: wp.array2d[float],
 ):
-    """Draw a bank entry per resetting world (seeded by world and episode count) into the reset buffers."""
+    """Draw a bank entry per resetting world (seeded by world and episode count) into the reset buffers.
+
+    The draw is uniform over the first ``bank_draw_count[0]`` entries of ``bank_draw_order`` (the
+    curriculum's share of the bank; all of it, in bank order, without a curriculum)."""
     w = wp.tid()
     if not reset_mask[w]:
         return
     # One random stream per (world, episode): draws never depend on other worlds or on timing.
     state = wp.rand_init(seed, w + reset_mask.shape[0] * episode_count[w])
     episode_count[w] = episode_count[w] + 1
-    k = int(wp.randu(state) % wp.uint32(bank_arm_q.shape[0]))
+    k = bank_draw_order[int(wp.randu(state) % wp.uint32(bank_draw_count[0]))]
     bank_index[w] = k
     base = w * params.coords_per_world
     for c in range(params.coords_per_world):
@@ -336,15 +341,15 @@ def launch_record_episode_end(*, outcome, terms, grasped, hand_distance, target_
     )
 
 
-def launch_prepare_reset(*, reset_mask, seed, home_q, home_target_q, bank, giver_arm_coords, object_coords,
-                         linear_speed, angular_speed, params, episode, reset_joint_q, reset_target_q,
-                         giver) -> None:  # fmt: skip
+def launch_prepare_reset(*, reset_mask, seed, home_q, home_target_q, bank, bank_draw_order, bank_draw_count,
+                         giver_arm_coords, object_coords, linear_speed, angular_speed, params, episode, reset_joint_q,
+                         reset_target_q, giver) -> None:  # fmt: skip
     """Launch :func:`prepare_reset`: bank draws into the scene's reset buffers and the giver motion state."""
     wp.launch(
         prepare_reset,
         dim=reset_mask.shape[0],
-        inputs=[reset_mask, seed, home_q, home_target_q, bank.arm_q, bank.object_q, bank.offset, giver_arm_coords,
-                object_coords, linear_speed, angular_speed, params, episode.count],
+        inputs=[reset_mask, seed, home_q, home_target_q, bank.arm_q, bank.object_q, bank.offset, bank_draw_order,
+                bank_draw_count, giver_arm_coords, object_coords, linear_speed, angular_speed, params, episode.count],
         outputs=[reset_joint_q, reset_target_q, episode.bank_index, giver.offset, giver.velocity],
         device=reset_mask.device,
     )

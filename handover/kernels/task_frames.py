@@ -43,6 +43,24 @@ class TaskParams:
     """[s] policy step."""
 
 
+@wp.struct
+class ObservationNoise:
+    """Standard deviations of the Gaussian noise on the policy observations (all 0: exact values)."""
+
+    tool_position: wp.float32
+    """[m] per base-frame axis."""
+    tool_rotation: wp.float32
+    """[rad] per component of the rotation vector of a small rotation, applied in the base frame."""
+    object_position: wp.float32
+    """[m] on the grasp frame."""
+    object_rotation: wp.float32
+    """[rad] on the grasp frame."""
+    synergy: wp.float32
+    """[rad] on each synergy mean."""
+    seed: wp.int32
+    """Seeds the noise streams (one per world, episode and step)."""
+
+
 @wp.func
 def quat_to_obs(q: wp.quat) -> wp.vec4:
     """The one conversion of Warp (x, y, z, w) to the observations' (w, x, y, z) with w >= 0."""
@@ -179,6 +197,16 @@ def write_pose(obs: wp.array2d[float], w: int, col: int, pose: wp.transform) -> 
     return col + 7
 
 
+@wp.func
+def perturb_pose(pose: wp.transform, translation: wp.vec3, rotation_vector: wp.vec3) -> wp.transform:
+    """``pose`` moved by ``translation`` and rotated by exp(``rotation_vector``), both in the pose's parent frame."""
+    q = wp.transform_get_rotation(pose)
+    angle = wp.length(rotation_vector)
+    if angle > 0.0:  # zero noise leaves the quaternion bit-identical
+        q = wp.normalize(wp.quat_from_axis_angle(rotation_vector / angle, angle) * q)
+    return wp.transform(wp.transform_get_translation(pose) + translation, q)
+
+
 @wp.kernel
 def compute_policy_observations(
     tool_pose: wp.array[wp.transform],
@@ -186,14 +214,31 @@ def compute_policy_observations(
     joint_q: wp.array[float],
     hand_coords: wp.array[wp.int32],
     synergy_mean: wp.array2d[float],
+    episode_count: wp.array[wp.int32],
+    episode_length: wp.array[wp.int64],
     params: TaskParams,
+    noise: ObservationNoise,
     # outputs
     obs: wp.array2d[float],
 ):
-    """The paper's 17 values: tool pose, grasp frame pose (base frame), three synergy means [rad]."""
+    """The paper's 17 values: tool pose, grasp frame pose (base frame), three synergy means [rad],
+    each with its configured Gaussian noise."""
     w = wp.tid()
-    col = write_pose(obs, w, 0, tool_pose[w])
-    col = write_pose(obs, w, col, grasp_pose[w])
+    # One stream per (world, episode, step): the same seed gives the same noise whatever the timing.
+    step = (episode_count[w] * (params.max_episode_length + 1)) + int(episode_length[w])
+    state = wp.rand_init(noise.seed + step, w)
+    tool = perturb_pose(
+        tool_pose[w],
+        noise.tool_position * wp.vec3(wp.randn(state), wp.randn(state), wp.randn(state)),
+        noise.tool_rotation * wp.vec3(wp.randn(state), wp.randn(state), wp.randn(state)),
+    )
+    grasp = perturb_pose(
+        grasp_pose[w],
+        noise.object_position * wp.vec3(wp.randn(state), wp.randn(state), wp.randn(state)),
+        noise.object_rotation * wp.vec3(wp.randn(state), wp.randn(state), wp.randn(state)),
+    )
+    col = write_pose(obs, w, 0, tool)
+    col = write_pose(obs, w, col, grasp)
     for s in range(3):
         m = float(0.0)  # noqa: UP018
         for j in range(hand_coords.shape[0]):
@@ -201,7 +246,7 @@ def compute_policy_observations(
             if params.obs_rounding > 0.0:
                 q = wp.round(q / params.obs_rounding) * params.obs_rounding
             m += synergy_mean[s, j] * q
-        obs[w, col + s] = m
+        obs[w, col + s] = m + noise.synergy * wp.randn(state)
 
 
 @wp.kernel
@@ -289,12 +334,13 @@ def launch_compute_task_frames(*, body_q, receiver_knuckles, giver_knuckles, han
     )
 
 
-def launch_compute_policy_observations(*, frames, joint_q, hand, params, obs) -> None:
-    """Launch :func:`compute_policy_observations`, obs shape (world_count, 17)."""
+def launch_compute_policy_observations(*, frames, joint_q, hand, episode, params, noise, obs) -> None:
+    """Launch :func:`compute_policy_observations`, obs shape (world_count, 17); ``episode``: an ``EpisodeState``."""
     wp.launch(
         compute_policy_observations,
         dim=obs.shape[0],
-        inputs=[frames.tool, frames.grasp, joint_q, hand.coords, hand.synergy_mean, params],
+        inputs=[frames.tool, frames.grasp, joint_q, hand.coords, hand.synergy_mean, episode.count, episode.length,
+                params, noise],
         outputs=[obs],
         device=obs.device,
     )

@@ -163,7 +163,8 @@ class HandoverRunner(OnPolicyRunner):
                 self.save(str(Path(self.logger.log_dir) / checkpoint_name(self.current_learning_iteration)))
 
     def save(self, path: str, infos: dict | None = None) -> None:
-        """Write the checkpoint with the RNG states in ``infos["rng"]``; refuse an existing file.
+        """Write the checkpoint with the RNG states in ``infos["rng"]`` and the env's ``state_dict()`` (if it
+        has one) in ``infos["env"]``; refuse an existing file.
 
         RSL-RL saves the last iteration a second time when it is also a periodic one; that repeat
         is skipped.
@@ -174,6 +175,8 @@ class HandoverRunner(OnPolicyRunner):
         data = self.alg.save()
         data["iter"] = self.current_learning_iteration
         data["infos"] = {**(infos or {}), "rng": rng_state()}
+        if hasattr(self.env, "state_dict"):  # env state a resume needs (the curriculum level)
+            data["infos"]["env"] = self.env.state_dict()
         write_checkpoint(data, path)
         self._saved[key] = self.current_learning_iteration
         self.logger.save_model(path, self.current_learning_iteration)  # type: ignore[arg-type]
@@ -181,7 +184,7 @@ class HandoverRunner(OnPolicyRunner):
     def load(
         self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None
     ) -> dict:
-        """Restore model, optimiser, normaliser, iteration and RNG states from a checkpoint.
+        """Restore model, optimiser, normaliser, iteration, RNG and env states from a checkpoint.
 
         Unlike ``OnPolicyRunner.load`` the file is read with ``weights_only=True``, by default onto
         the CPU (``load_state_dict`` copies the tensors to the model's and optimiser's device).
@@ -199,4 +202,6 @@ class HandoverRunner(OnPolicyRunner):
         infos = loaded["infos"] or {}
         if "rng" in infos and self.gpu_global_rank == 0:
             set_rng_state(infos["rng"])
+        if "env" in infos and hasattr(self.env, "load_state_dict"):
+            self.env.load_state_dict(infos["env"])
         return infos

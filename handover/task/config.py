@@ -1,8 +1,10 @@
-"""Typed settings of the handover env, mirroring ``conf/task/*.yaml`` and ``conf/perturbation/*.yaml``.
+"""Typed settings of the handover env, mirroring ``conf/task``, ``conf/perturbation``, ``conf/obs_noise``
+and ``conf/curriculum``.
 
 :func:`env_config` turns the composed app config (a plain dict or an OmegaConf node with the groups
-``sim``, ``scene``, ``object``, ``reward``, ``perturbation``, ``task``) into one :class:`EnvConfig`;
-unknown keys and out-of-range values fail here, before any simulation is built.
+``sim``, ``scene``, ``object``, ``reward``, ``perturbation``, ``task`` and optionally ``obs_noise``
+and ``curriculum``, both off when absent) into one :class:`EnvConfig`; unknown keys and out-of-range
+values fail here, before any simulation is built.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from handover.kernels import RewardConfig
 from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict
 
 PERTURBATIONS = ("none", "moving_giver")
+CURRICULA = ("none", "giver_box")
 
 
 @dataclass(kw_only=True)
@@ -107,6 +110,58 @@ class PerturbationConfig:
 
 
 @dataclass(kw_only=True)
+class ObservationNoiseConfig:
+    """Gaussian noise on the ``policy`` observations (the ``critic`` group stays exact); all 0: none."""
+
+    name: str = "none"
+    tool_position: float = 0.0
+    """[m] std per axis of the tool position."""
+    tool_rotation: float = 0.0
+    """[rad] std per component of the rotation vector of a small rotation of the tool orientation."""
+    object_position: float = 0.0
+    """[m] std per axis of the grasp frame position."""
+    object_rotation: float = 0.0
+    """[rad] likewise for the grasp frame orientation."""
+    synergy: float = 0.0
+    """[rad] std of each synergy mean."""
+
+    def __post_init__(self) -> None:
+        for key in ("tool_position", "tool_rotation", "object_position", "object_rotation", "synergy"):
+            value = getattr(self, key)
+            if not isinstance(value, int | float) or not math.isfinite(value) or value < 0:
+                raise ValueError(f"obs_noise.{key} must be a finite std >= 0, got {value!r}")
+
+
+@dataclass(kw_only=True)
+class CurriculumConfig:
+    """``giver_box``: resets draw the giver pose from the bank entries nearest the box centre first.
+
+    The bank is ordered by each entry's distance from the centre (RMS of its six offsets over their
+    half-widths); resets draw from the first ``level`` fraction of it. At every log read where at
+    least ``min_episodes`` episodes ended with a success rate of ``success_threshold`` or more, the
+    level grows by ``step``, up to 1 (the whole box). ``none``: the whole box from the start.
+    """
+
+    name: str = "none"
+    start_level: float = 1.0
+    step: float = 0.0
+    success_threshold: float = 1.0
+    min_episodes: int = 1
+
+    def __post_init__(self) -> None:
+        if self.name not in CURRICULA:
+            raise ValueError(f"curriculum.name={self.name!r}; allowed: {', '.join(CURRICULA)}")
+        if not 0.0 < self.start_level <= 1.0:
+            raise ValueError(f"curriculum.start_level must be in (0, 1], got {self.start_level!r}")
+        if not 0.0 <= self.step <= 1.0:
+            raise ValueError(f"curriculum.step must be in [0, 1], got {self.step!r}")
+        if not 0.0 <= self.success_threshold <= 1.0:
+            raise ValueError(f"curriculum.success_threshold must be in [0, 1], got {self.success_threshold!r}")
+        if not isinstance(self.min_episodes, int) or self.min_episodes < 1:
+            raise ValueError(f"curriculum.min_episodes must be a positive integer, got {self.min_episodes!r}")
+
+
+@dataclass(kw_only=True)
 class EnvConfig:
     """Everything :class:`handover.task.HandoverEnv` is built from."""
 
@@ -116,6 +171,8 @@ class EnvConfig:
     reward: RewardConfig
     task: TaskConfig
     perturbation: PerturbationConfig
+    obs_noise: ObservationNoiseConfig = field(default_factory=ObservationNoiseConfig)
+    curriculum: CurriculumConfig = field(default_factory=CurriculumConfig)
     seed: int = 0
     """Seeds the reset bank and the per-world reset draws."""
 
@@ -153,5 +210,7 @@ def env_config(cfg: Any) -> EnvConfig:
         reward=RewardConfig.from_dict(values["reward"]),
         task=task,
         perturbation=from_dict(PerturbationConfig, values["perturbation"]),
+        obs_noise=from_dict(ObservationNoiseConfig, values.get("obs_noise") or {}),
+        curriculum=from_dict(CurriculumConfig, values.get("curriculum") or {}),
         seed=int(values.get("seed", 0) or 0),
     )

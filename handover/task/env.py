@@ -10,6 +10,7 @@ host reads the episode statistics every ``task.log_interval`` steps. Details: do
 from __future__ import annotations
 
 import logging
+import math
 
 import newton
 import numpy as np
@@ -43,6 +44,8 @@ log = logging.getLogger(__name__)
 
 ACTION_DIM = 9
 POLICY_OBS_DIM = 17
+SUCCESS_KEY = "/episode/success"
+"""The ``extras["log"]`` key of the success rate of ended episodes (the curriculum's signal)."""
 SENSOR_CLASSES = tuple(
     "palm" if link == "palm" else "thumb" if link.startswith("th") else
     {"proximal": "proximal", "medial": "medial", "distal": "fingertip", "tip": "fingertip"}.get(link[3:], "other")
@@ -64,6 +67,17 @@ class HandoverEnv(VecEnv):
         dev = scene.device
         self.bank = build_giver_pose_bank(scene, cfg.task, cfg.seed)
         self._params = self._task_params()
+        self._noise = self._observation_noise()
+        # Resets draw from the first _bank_draw_count entries of _bank_draw_order (the curriculum).
+        entries = self.bank.arm_q.shape[0]
+        if cfg.curriculum.name == "none":
+            order = np.arange(entries)
+        else:
+            order = np.argsort(self.bank.box_distance, kind="stable")
+        self._bank_draw_order = wp.array(order.astype(np.int32), device=dev)
+        self._bank_draw_count = wp.zeros(1, dtype=wp.int32, device=dev)
+        self.curriculum_level = 1.0
+        self._set_curriculum_level(cfg.curriculum.start_level)
         self._hand = HandTables.build(scene, cfg.task)
         self._receiver_arm = self._arm_tables(scene.receiver, cfg.task.ik_damping)
         self._giver_arm = self._arm_tables(scene.giver, cfg.perturbation.ik_damping)
@@ -147,6 +161,13 @@ class HandoverEnv(VecEnv):
         p.success_counts_as_timeout = int(t.success_counts_as_timeout)
         p.control_dt = self.cfg.sim.control_dt
         return p
+
+    def _observation_noise(self) -> fk.ObservationNoise:
+        c, noise = self.cfg.obs_noise, fk.ObservationNoise()
+        noise.tool_position, noise.tool_rotation = c.tool_position, c.tool_rotation
+        noise.object_position, noise.object_rotation, noise.synergy = c.object_position, c.object_rotation, c.synergy
+        noise.seed = self.cfg.seed + 1  # apart from the reset draws, seeded by seed itself
+        return noise
 
     def _joint_of_dof(self, dof: int) -> int:
         """The revolute joint owning ``dof`` (fixed joints before it share its ``joint_qd_start``)."""
@@ -243,7 +264,8 @@ class HandoverEnv(VecEnv):
             scene.reset_mask.fill_(True)
         ek.launch_prepare_reset(
             reset_mask=scene.reset_mask, seed=self.cfg.seed, home_q=self._home_q, home_target_q=self._home_target_q,
-            bank=self.bank, giver_arm_coords=self._giver_arm_coords, object_coords=self._object_coords,
+            bank=self.bank, bank_draw_order=self._bank_draw_order, bank_draw_count=self._bank_draw_count,
+            giver_arm_coords=self._giver_arm_coords, object_coords=self._object_coords,
             linear_speed=pert.linear_speed, angular_speed=pert.angular_speed, params=self._params,
             episode=self._episode, reset_joint_q=scene.reset_joint_q, reset_target_q=scene.reset_target_q,
             giver=self._giver,
@@ -253,7 +275,8 @@ class HandoverEnv(VecEnv):
         f = self._frames
         launch_reset_reward_state(mask=scene.reset_mask, hand_distance=f.hand_distance, state=self._reward_state)
         fk.launch_compute_policy_observations(frames=f, joint_q=scene.state.joint_q, hand=self._hand,
-                                              params=self._params, obs=self._policy_obs)  # fmt: skip
+                                              episode=self._episode, params=self._params, noise=self._noise,
+                                              obs=self._policy_obs)  # fmt: skip
         if self._critic_obs is not None:
             fk.launch_compute_critic_observations(
                 body_q=scene.state.body_q, body_qd=scene.state.body_qd, joint_q=scene.state.joint_q, hand=self._hand,
@@ -347,7 +370,34 @@ class HandoverEnv(VecEnv):
         sums, counts = torch.stack([self._t["log_sum"], self._t["log_count"]]).cpu().numpy()  # a copy
         self._t["log_sum"].zero_()
         self._t["log_count"].zero_()
-        return {key: float(s / c) for key, s, c in zip(ek.EPISODE_LOG_KEYS, sums, counts, strict=True) if c > 0}
+        means = {key: float(s / c) for key, s, c in zip(ek.EPISODE_LOG_KEYS, sums, counts, strict=True) if c > 0}
+        if self.cfg.curriculum.name != "none":
+            self._advance_curriculum(means.get(SUCCESS_KEY, 0.0), int(counts[ek.EPISODE_LOG_KEYS.index(SUCCESS_KEY)]))
+            means["/curriculum/level"] = self.curriculum_level
+        return means
+
+    # ------------------------------------------------------------------ curriculum
+    def _set_curriculum_level(self, level: float) -> None:
+        """Draw resets from the first ``level`` fraction of the ordered bank (at least one entry)."""
+        self.curriculum_level = min(1.0, level)
+        entries = self._bank_draw_order.shape[0]
+        count = max(1, min(entries, math.ceil(self.curriculum_level * entries - 1e-9)))
+        self._on_warp_stream(lambda: self._bank_draw_count.fill_(count))
+
+    def _advance_curriculum(self, success_rate: float, episodes: int) -> None:
+        c = self.cfg.curriculum
+        if episodes >= c.min_episodes and success_rate >= c.success_threshold and self.curriculum_level < 1.0:
+            self._set_curriculum_level(self.curriculum_level + c.step)
+            log.info("curriculum: giver box level %.2f (success %.2f over %d episodes)", self.curriculum_level,
+                     success_rate, episodes)  # fmt: skip
+
+    def state_dict(self) -> dict[str, float]:
+        """Env state a resumed run restores (saved in the checkpoints): the curriculum level."""
+        return {"curriculum_level": self.curriculum_level}
+
+    def load_state_dict(self, state: dict[str, float]) -> None:
+        """Restore what :meth:`state_dict` returned; takes effect from the next resets."""
+        self._set_curriculum_level(float(state["curriculum_level"]))
 
     # ------------------------------------------------------------------ inspection
     def task_views(self) -> dict[str, torch.Tensor]:

@@ -39,6 +39,9 @@ class GiverPoseBank:
     """Sampled palm offset from home: position [m] (world axes) then roll, pitch, yaw [rad], shape (K, 6)."""
     palm_pose: np.ndarray
     """Reached palm pose (p, q xyzw), world frame, shape (K, 7)."""
+    box_distance: np.ndarray
+    """Distance of each sample from the box centre in [0, 1]: the RMS of its offsets over the box
+    half-widths (an axis of zero width counts 0), shape (K,); orders the giver-box curriculum."""
     home_palm: wp.transform
     """Giver palm pose at ``scene.giver_home_q`` (the centre of the box), world frame."""
     sampled: int
@@ -139,7 +142,9 @@ def build_giver_pose_bank(scene: HandoverScene, task: TaskConfig, seed: int) -> 
 
     k = task.bank_size
     rng = np.random.default_rng(seed)
-    offset = rng.uniform(-1.0, 1.0, (k, 6)) * np.array([*task.giver_position_range, *task.giver_rotation_range])
+    half_widths = np.array([*task.giver_position_range, *task.giver_rotation_range])
+    unit_offset = rng.uniform(-1.0, 1.0, (k, 6))
+    offset = unit_offset * half_widths
     target_p = home_palm[:3] + offset[:, :3]
     target_r = Rotation.from_euler("xyz", offset[:, 3:]) * Rotation.from_quat(home_palm[3:])
     q, reached, accept = solve_palm_ik(model, GIVER, scene.scene_cfg.giver_home_q, target_p, target_r,
@@ -159,6 +164,7 @@ def build_giver_pose_bank(scene: HandoverScene, task: TaskConfig, seed: int) -> 
         object_q=wp.array(object_q.astype(np.float32), device=scene.device),
         offset=wp.array(offset[accept].astype(np.float32), device=scene.device),
         palm_pose=reached[accept],
+        box_distance=np.sqrt(np.mean((unit_offset[accept] * (half_widths > 0)) ** 2, axis=1)),
         home_palm=wp.transform(*home_palm),
         sampled=k,
     )

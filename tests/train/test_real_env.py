@@ -1,10 +1,12 @@
-"""``python -m handover.train`` with the real ``handover.task.make_env``: 2 worlds, 2 iterations on CPU."""
+"""``python -m handover.train`` with the real ``handover.task.make_env``: 2 worlds, 2 iterations on CPU,
+with the beyond-paper options on (observation noise, the giver-box curriculum)."""
 
 from __future__ import annotations
 
 import pytest
 
 from handover.logging import read_metrics
+from handover.runner.checkpoints import read_checkpoint
 
 from ._helpers import RUNNER_CHANNELS, check_ok, checkpoint_files, run_app
 
@@ -14,7 +16,7 @@ NUM_STEPS_PER_ENV = 4
 
 @pytest.mark.slow
 def test_trains_the_handover_env(tmp_path):
-    """Two iterations with 4-step episodes: checkpoints, and metrics of every iteration."""
+    """Two iterations with 4-step episodes: checkpoints with the curriculum level, metrics of every iteration."""
     run_dir = tmp_path / "run"
     result = check_ok(
         run_app(
@@ -24,6 +26,12 @@ def test_trains_the_handover_env(tmp_path):
             "task.episode_length=4",  # episodes end within an iteration
             "task.bank_size=64",
             "max_iterations=2",
+            "obs_noise=sensor",
+            # the level grows at every log read (one per iteration): 0.1, then 0.6, then 1
+            "curriculum=giver_box",
+            "curriculum.step=0.5",
+            "curriculum.success_threshold=0.0",
+            "curriculum.min_episodes=1",
             f"hydra.run.dir={run_dir}",
             timeout=900,
         )
@@ -36,4 +44,7 @@ def test_trains_the_handover_env(tmp_path):
         assert list(metrics[channel]["iteration"]) == [0, 1]
         assert list(metrics[channel]["env_steps"]) == [8, 16]
     assert list(metrics["Training"]["mean_episode_length"]) == [4.0, 4.0]
+    assert list(metrics["Episode"]["curriculum/level"]) == pytest.approx([0.6, 1.0])  # logged as float32
+    levels = [read_checkpoint(run_dir / name)["infos"]["env"]["curriculum_level"] for name in checkpoint_files(run_dir)]
+    assert levels == [0.6, 1.0]
     assert "it 1/1 | 16 env steps" in (run_dir / "train.log").read_text(), result.stderr[-2000:]

@@ -1,0 +1,102 @@
+"""The giver-box curriculum: resets draw the bank entries nearest the box centre first, the level
+grows only on enough successful episodes, and it survives a state_dict round trip."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from ._helpers import env_cfg
+
+WORLDS = 8
+
+
+def _curriculum_env(**curriculum):
+    from handover.task import make_env
+
+    cfg = env_cfg(num_envs=WORLDS)
+    cfg["curriculum"] = {"name": "giver_box", "start_level": 0.1, "step": 0.2, "success_threshold": 0.5,
+                         "min_episodes": 4, **curriculum}  # fmt: skip
+    return make_env(cfg)
+
+
+def _drawn_distances(env, resets: int = 6) -> np.ndarray:
+    """Box distances of the bank entries drawn by ``resets`` full resets."""
+    drawn = []
+    for _ in range(resets):
+        env.reset()
+        drawn += env.task_views()["bank_index"].tolist()
+    return env.bank.box_distance[drawn]
+
+
+@pytest.fixture(scope="module")
+def env():
+    return _curriculum_env()
+
+
+def test_box_distance_is_the_rms_of_the_offsets_over_the_half_widths(env):
+    task = env.cfg.task
+    half_widths = np.array([*task.giver_position_range, *task.giver_rotation_range])
+    offsets = env.bank.offset.numpy()
+    np.testing.assert_allclose(env.bank.box_distance, np.sqrt(np.mean((offsets / half_widths) ** 2, axis=1)),
+                               rtol=1e-5)  # fmt: skip
+    assert (env.bank.box_distance <= 1.0).all()
+
+
+def test_level_limits_the_draws_to_the_nearest_entries_and_grows_on_success(env):
+    distances = np.sort(env.bank.box_distance)
+    env.load_state_dict({"curriculum_level": 0.1})
+    nearest = distances[math.ceil(0.1 * len(distances)) - 1]
+    assert (_drawn_distances(env) <= nearest).all()
+
+    env._advance_curriculum(success_rate=0.9, episodes=3)  # too few episodes
+    env._advance_curriculum(success_rate=0.4, episodes=100)  # too little success
+    assert env.curriculum_level == pytest.approx(0.1)
+    env._advance_curriculum(success_rate=0.5, episodes=4)
+    assert env.curriculum_level == pytest.approx(0.3)
+    wider = _drawn_distances(env, resets=20)
+    assert (wider <= distances[math.ceil(0.3 * len(distances)) - 1]).all() and wider.max() > nearest
+    for _ in range(10):
+        env._advance_curriculum(success_rate=1.0, episodes=100)
+    assert env.curriculum_level == 1.0 and env.state_dict() == {"curriculum_level": 1.0}
+    assert _drawn_distances(env, resets=20).max() > distances[len(distances) // 2]
+
+
+def test_log_reports_the_level(env):
+    env.load_state_dict({"curriculum_level": 0.5})
+    _, _, _, extras = env.step(torch.zeros(WORLDS, 9))
+    assert extras["log"]["/curriculum/level"] == 0.5
+
+
+def test_without_curriculum_draws_cover_the_bank_in_bank_order():
+    from handover.task import make_env
+
+    env = make_env(env_cfg(num_envs=WORLDS))
+    entries = env.bank.arm_q.shape[0]
+    assert env._bank_draw_order.numpy().tolist() == list(range(entries))
+    assert env._bank_draw_count.numpy().tolist() == [entries] and env.curriculum_level == 1.0
+    env.reset()
+    assert "/curriculum/level" not in env.step(torch.zeros(WORLDS, 9))[3]["log"]
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        ({"name": "box"}, "curriculum.name='box'; allowed: none, giver_box"),
+        ({"start_level": 0.0}, r"curriculum.start_level must be in \(0, 1\]"),
+        ({"step": -0.1}, r"curriculum.step must be in \[0, 1\]"),
+        ({"success_threshold": 1.5}, r"curriculum.success_threshold must be in \[0, 1\]"),
+        ({"min_episodes": 0}, "curriculum.min_episodes must be a positive integer"),
+        ({"level": 0.3}, r"unknown CurriculumConfig keys \['level'\]"),
+    ],
+)
+def test_bad_curriculum_fails_clearly(edit, message):
+    from handover.task.config import env_config
+
+    cfg = env_cfg()
+    cfg["curriculum"] = {"name": "giver_box", **edit}
+    with pytest.raises(ValueError, match=message):
+        env_config(cfg)
