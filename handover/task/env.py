@@ -76,7 +76,6 @@ class HandoverEnv(VecEnv):
             order = np.argsort(self.bank.box_distance, kind="stable")
         self._bank_draw_order = wp.array(order.astype(np.int32), device=dev)
         self._bank_draw_count = wp.zeros(1, dtype=wp.int32, device=dev)
-        self.curriculum_level = 1.0
         self._set_curriculum_level(cfg.curriculum.start_level)
         self._hand = HandTables.build(scene, cfg.task)
         self._receiver_arm = self._arm_tables(scene.receiver, cfg.task.ik_damping)
