@@ -27,6 +27,8 @@ tool_min_height: 0.1         # [m] receiver tool below this: fail
 tool_max_speed: 10.0         # [m/s] receiver tool faster than this: fail
 success_distance: 0.05       # [m] grasp frame to target
 giver_release_force: 0.0     # [N] success needs the giver-object contact force <= this
+giver_release_speed: 2.0     # [rad/s] giver hand targets open at most this fast after the grasp (.inf: at once,
+                             # the code); at once, the 0.25 g object spins out of the receiver's hand
 success_counts_as_timeout: false  # the code counted a success as a time-out (value bootstrapped)
 # --- reset (TASK.md §3): giver palm pose sampled around its home pose, solved by converged IK
 giver_position_range: [0.15, 0.15, 0.15]  # [m] +- per world axis

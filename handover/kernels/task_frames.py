@@ -38,6 +38,8 @@ class TaskParams:
     tool_max_speed: wp.float32
     success_distance: wp.float32
     giver_release_force: wp.float32
+    giver_release_speed: wp.float32
+    """[rad/s] giver hand joint targets move to open at most this fast once grasped (inf: at once)."""
     success_counts_as_timeout: wp.int32
     control_dt: wp.float32
     """[s] policy step."""
@@ -99,7 +101,8 @@ def apply_actions(
     joint_target_q: wp.array[float],
     bad_action_count: wp.array[wp.int32],
 ):
-    """Tool target from the 6 arm actions, receiver hand targets from the 3 synergies; open giver hand.
+    """Tool target from the 6 arm actions, receiver hand targets from the 3 synergies; once grasped, the
+    giver hand targets move towards open at ``params.giver_release_speed``.
 
     A world whose action has a non-finite entry acts as if it were zero and is counted in
     ``bad_action_count``; the host raises on it at its next read.
@@ -133,8 +136,14 @@ def apply_actions(
                 target += synergy_gain[s, j] * a[6 + s]
         joint_target_q[i] = wp.clamp(target, hand_lower[j], hand_upper[j])
     if grasped[w]:
+        max_change = params.giver_release_speed * params.control_dt
         for j in range(giver_hand_coords.shape[0]):
-            joint_target_q[base + giver_hand_coords[j]] = giver_open_q[j]
+            i = base + giver_hand_coords[j]
+            target = giver_open_q[j]
+            change = target - joint_target_q[i]
+            if wp.abs(change) > max_change:
+                target = joint_target_q[i] + wp.sign(change) * max_change
+            joint_target_q[i] = target
 
 
 @wp.func

@@ -54,6 +54,8 @@ class TaskConfig:
     tool_max_speed: float = 10.0
     success_distance: float = 0.05
     giver_release_force: float = 0.0
+    giver_release_speed: float = 2.0
+    """[rad/s] the giver hand opens with its targets moving at most this fast (inf: at once, the code)."""
     success_counts_as_timeout: bool = False
     giver_position_range: tuple[float, float, float] = (0.15, 0.15, 0.15)
     """Half-widths of the giver palm position box [m], world axes."""
@@ -82,6 +84,9 @@ class TaskConfig:
                 raise ValueError(f"task.{name} must be a positive integer, got {getattr(self, name)!r}")
         if self.log_interval is not None and (not isinstance(self.log_interval, int) or self.log_interval < 1):
             raise ValueError(f"task.log_interval must be null or a positive integer, got {self.log_interval!r}")
+        if not self.giver_release_speed > 0:  # also rejects NaN
+            raise ValueError(f"task.giver_release_speed must be > 0 [rad/s] (inf: at once), "
+                             f"got {self.giver_release_speed!r}")
         if not math.isclose(math.hypot(*self.grasp_frame_quat), 1.0, abs_tol=1e-4):
             raise ValueError(f"task.grasp_frame_quat must be a unit quaternion, got {self.grasp_frame_quat}")
 

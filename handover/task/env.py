@@ -157,6 +157,7 @@ class HandoverEnv(VecEnv):
         p.obs_rounding, p.max_episode_length = t.synergy_obs_rounding, t.episode_length
         p.drop_height, p.tool_min_height, p.tool_max_speed = t.drop_height, t.tool_min_height, t.tool_max_speed
         p.success_distance, p.giver_release_force = t.success_distance, t.giver_release_force
+        p.giver_release_speed = t.giver_release_speed
         p.success_counts_as_timeout = int(t.success_counts_as_timeout)
         p.control_dt = self.cfg.sim.control_dt
         return p

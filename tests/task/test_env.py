@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
+import warp as wp
 from tensordict import TensorDict
 
 from ._helpers import env_cfg
@@ -143,16 +144,37 @@ def test_nonfinite_world_is_reset_and_counted(env):
     assert not dones.any() and torch.isfinite(sim["body_q"]).all() and torch.isfinite(obs["policy"]).all()
 
 
+def _giver_open_q(env) -> torch.Tensor:
+    return wp.to_torch(env._giver_open_q)
+
+
 def test_giver_hand_opens_from_the_step_after_the_grasp(env):
+    """Once grasped, the giver hand targets move towards open at task.giver_release_speed; other worlds stay closed."""
     env.reset()
     views, sim = env.task_views(), env.scene.torch_views()
     giver_hand = env.scene.giver.hand_coords
     env.step(_zeros(env))
     closed = sim["joint_target_q"][:, giver_hand].clone()
     views["grasped"][0] = True  # as the reward kernel sets it on the grasp step
-    env.step(_zeros(env))
-    targets = sim["joint_target_q"][:, giver_hand]
-    open_q = [env.cfg.scene.receiver_hand_open_q.get(n, 0.0) for n in ("ffj0", "ffj1")]
-    np.testing.assert_allclose(targets[0, :2], open_q, atol=1e-6)
-    assert torch.equal(targets[1:], closed[1:])
-    assert (closed[0, 1] - targets[0, 1]) > 1.0  # the index finger's flexion target dropped
+    max_change = env.cfg.task.giver_release_speed * env.cfg.sim.control_dt
+    previous = closed[0]
+    for _ in range(3):
+        env.step(_zeros(env))
+        targets = sim["joint_target_q"][:, giver_hand]
+        expected = previous + (_giver_open_q(env) - previous).clamp(-max_change, max_change)
+        torch.testing.assert_close(targets[0], expected)
+        assert torch.equal(targets[1:], closed[1:])
+        previous = targets[0].clone()
+    assert closed[0, 1] - previous[1] == pytest.approx(3 * max_change)  # index flexion at full speed
+
+
+def test_instant_release_opens_the_giver_hand_in_one_step():
+    """``task.giver_release_speed=inf`` (the paper's code): open targets on the step after the grasp."""
+    from handover.task import make_env
+
+    env = make_env(env_cfg(num_envs=2, giver_release_speed=float("inf")))
+    env.step(torch.zeros(2, 9))
+    env.task_views()["grasped"][0] = True
+    env.step(torch.zeros(2, 9))
+    targets = env.scene.torch_views()["joint_target_q"][:, env.scene.giver.hand_coords]
+    assert torch.equal(targets[0], _giver_open_q(env))
