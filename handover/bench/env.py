@@ -1,7 +1,10 @@
-"""Env throughput: env-steps/s of the whole ``HandoverEnv.step`` with random actions.
+"""Env throughput: env-steps/s of the whole ``HandoverEnv.step`` with random actions, or with the
+actions of the agent's policy network (``--policy mlp``: env + policy inference).
 
 Each case builds the env (scene, reset bank, buffers), takes a first step (graph capture), a few
-untimed warm-up steps, then times ``--steps`` steps. The first env built in the process pays for
+untimed warm-up steps, then times ``--steps`` steps. ``--policy mlp`` acts with a freshly initialised
+actor of ``conf/agent/<--agent>`` (the runner's inference policy, observation normaliser included),
+as a rollout does minus the learning. The first env built in the process pays for
 loading (or, with an empty ``--kernel-cache``, compiling) every Warp module: its ``build_s`` is the
 cold start; ``warm_build_s`` rebuilds the first case once more with everything loaded.
 """
@@ -22,6 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--object", default="prism")
     parser.add_argument("--reward", default="dq")
     parser.add_argument("--perturbation", default="none")
+    parser.add_argument("--policy", choices=["random", "mlp"], default="random",
+                        help="uniform random actions, or the agent's (untrained) actor: env + inference")  # fmt: skip
+    parser.add_argument("--agent", default="default", help="preset in conf/agent/ for --policy mlp")
     parser.add_argument("--graph", choices=["on", "off", "both"], default="both",
                         help="replay one captured graph per step, step eagerly, or measure both")  # fmt: skip
     parser.add_argument("--steps", type=int, default=200, help="timed env steps")
@@ -32,7 +38,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _config(args: argparse.Namespace, worlds: int, graph: bool):
-    overrides = [f"sim={args.sim}", f"object={args.object}", f"reward={args.reward}",
+    overrides = [f"sim={args.sim}", f"object={args.object}", f"reward={args.reward}", f"agent={args.agent}",
                  f"perturbation={args.perturbation}", f"sim.num_envs={worlds}", f"sim.use_graph={graph}"]  # fmt: skip
     if args.bank_size is not None:
         overrides.append(f"task.bank_size={args.bank_size}")
@@ -46,25 +52,23 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
     from handover.task import make_env
 
     t0 = time.perf_counter()
-    env = make_env(_config(args, worlds, graph))
+    cfg = _config(args, worlds, graph)
+    env = make_env(cfg)
     wp.synchronize()
     t1 = time.perf_counter()
-    generator = torch.Generator(device=env.device).manual_seed(0)
-    shape, torch_device = (env.num_envs, env.num_actions), env.device
-
-    def actions() -> torch.Tensor:
-        return torch.rand(shape, generator=generator, device=torch_device) * 2 - 1
-
-    env.step(actions())
-    wp.synchronize()
-    t2 = time.perf_counter()
-    for _ in range(args.warmup):
-        env.step(actions())
-    wp.synchronize()
-    t3 = time.perf_counter()
-    for _ in range(args.steps):
-        obs, rewards, _, _ = env.step(actions())
-    wp.synchronize()
+    act = _policy(args.policy, cfg, env)
+    obs = env.get_observations()
+    with torch.inference_mode():
+        obs, *_ = env.step(act(obs))
+        wp.synchronize()
+        t2 = time.perf_counter()
+        for _ in range(args.warmup):
+            obs, *_ = env.step(act(obs))
+        wp.synchronize()
+        t3 = time.perf_counter()
+        for _ in range(args.steps):
+            obs, rewards, _, _ = env.step(act(obs))
+        wp.synchronize()
     elapsed = time.perf_counter() - t3
     device = env.scene.device
     row = {
@@ -72,6 +76,7 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
         "device_name": device.name,
         "worlds": worlds,
         "graph": graph,
+        "policy": args.policy,
         "build_s": round(t1 - t0, 2),
         "first_step_s": round(t2 - t1, 2),
         "env_steps_per_s": round(worlds * args.steps / elapsed),
@@ -84,6 +89,21 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
         row["gpu_memory_used_gib"] = round((total - free) / 2**30, 2)
     del env
     return row
+
+
+def _policy(kind: str, cfg, env):
+    """Observations -> actions: uniform random in [-1, 1], or the agent's freshly initialised actor."""
+    import torch
+
+    if kind == "random":
+        generator = torch.Generator(device=env.device).manual_seed(0)
+        shape = (env.num_envs, env.num_actions)
+        return lambda obs: torch.rand(shape, generator=generator, device=env.device) * 2 - 1
+    from handover.runner import HandoverRunner, runner_config
+
+    train_cfg = runner_config(cfg, env_steps_per_iteration=env.num_envs, metrics_file="unused.mcap")
+    runner = HandoverRunner(env, train_cfg, None, env.device)  # no log dir: writes nothing
+    return runner.get_inference_policy(env.device)
 
 
 def run_env_bench(args: argparse.Namespace) -> list[dict]:
