@@ -39,14 +39,12 @@ log = logging.getLogger(__name__)
 
 def _checkpoint_policy(cfg: DictConfig, env, device: str):
     """The deterministic actor of the checkpoint; refuses one that does not fit the env and agent config."""
-    from handover.runner import HandoverRunner, resolve_checkpoint, runner_config
+    from handover.runner import acting_runner, resolve_checkpoint
 
     if cfg.checkpoint is None:
         raise ValueError("policy=checkpoint needs checkpoint=<run dir or model_<it>.pt> (or use policy=scripted)")
     path = resolve_checkpoint(to_absolute_path(str(cfg.checkpoint)))
-    train_cfg = runner_config(OmegaConf.create({"agent": cfg.agent, "save_interval": 0}),
-                              env_steps_per_iteration=env.num_envs, metrics_file="unused.mcap")  # fmt: skip
-    runner = HandoverRunner(env, train_cfg, None, device)  # no log dir: writes nothing
+    runner = acting_runner(cfg.agent, env, device)
     runner.load(str(path))  # CheckpointMismatchError names the tensors of another obs size
     log.info("policy: %s (iteration %s)", path, runner.current_learning_iteration)
     policy = runner.get_inference_policy(device)

@@ -99,11 +99,9 @@ def _policy(kind: str, cfg, env):
         generator = torch.Generator(device=env.device).manual_seed(0)
         shape = (env.num_envs, env.num_actions)
         return lambda obs: torch.rand(shape, generator=generator, device=env.device) * 2 - 1
-    from handover.runner import HandoverRunner, runner_config
+    from handover.runner import acting_runner
 
-    train_cfg = runner_config(cfg, env_steps_per_iteration=env.num_envs, metrics_file="unused.mcap")
-    runner = HandoverRunner(env, train_cfg, None, env.device)  # no log dir: writes nothing
-    return runner.get_inference_policy(env.device)
+    return acting_runner(cfg.agent, env, env.device).get_inference_policy(env.device)
 
 
 def run_env_bench(args: argparse.Namespace) -> list[dict]:

@@ -13,7 +13,7 @@ from handover.runner.checkpoints import (
 )
 from handover.runner.config import runner_config, seed_everything, settle_sim
 from handover.runner.distributed import Rank, process_group, settle_rank
-from handover.runner.runner import HandoverRunner, ProgressLogger, TimeBudgetExhausted
+from handover.runner.runner import HandoverRunner, ProgressLogger, TimeBudgetExhausted, acting_runner
 
 __all__ = [
     "CheckpointMismatchError",
@@ -21,6 +21,7 @@ __all__ = [
     "ProgressLogger",
     "Rank",
     "TimeBudgetExhausted",
+    "acting_runner",
     "checkpoint_name",
     "latest_checkpoint",
     "process_group",

@@ -26,6 +26,7 @@ from handover.runner.checkpoints import (
     set_rng_state,
     write_checkpoint,
 )
+from handover.runner.config import runner_config
 from handover.runner.distributed import Rank, broadcast_flag
 
 log = logging.getLogger(__name__)
@@ -205,3 +206,13 @@ class HandoverRunner(OnPolicyRunner):
         if "env" in infos and hasattr(self.env, "load_state_dict"):
             self.env.load_state_dict(infos["env"])
         return infos
+
+
+def acting_runner(agent_cfg: Any, env: VecEnv, device: str) -> HandoverRunner:
+    """A runner of the ``agent`` config that writes nothing (no log dir): for acting with its policy
+    (``get_inference_policy``), freshly initialised or after ``load``, as evaluation and benchmarks do."""
+    from omegaconf import OmegaConf
+
+    train_cfg = runner_config(OmegaConf.create({"agent": agent_cfg, "save_interval": 0}),
+                              env_steps_per_iteration=env.num_envs, metrics_file="unused.mcap")  # fmt: skip
+    return HandoverRunner(env, train_cfg, None, device)
