@@ -180,7 +180,8 @@ def write_figures(dirs: list[Path], out_dir: Path) -> dict[str, list[str]]:
     eval_files = sorted({f for d in dirs for f in [d / "eval.mcap", *d.rglob("eval.mcap")] if f.is_file()})
     if not train_runs and not eval_files:
         raise FileNotFoundError(f"no metrics*.mcap or eval.mcap in {', '.join(map(str, dirs))}")
-    outputs = {"reward_curves.png": train_runs, "distance_minimisation.png": eval_files}
+    outputs = {"reward_curves.png": train_runs, "distance_minimisation.png": eval_files,
+               "distance_minimisation.json": eval_files}
     existing = [name for name, inputs in outputs.items() if inputs and (out_dir / name).exists()]
     if existing:
         raise FileExistsError(f"{out_dir} already holds {', '.join(existing)}; choose another --out-dir")

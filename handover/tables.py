@@ -124,10 +124,11 @@ def run_tables(cfg: DictConfig, out_dir: Path) -> dict:
     for name in ("tables.md", "tables.json"):
         if (out_dir / name).exists():
             raise FileExistsError(f"{out_dir / name} exists; write the tables into a new directory")
-    runs = [{"name": f"{k}_{d.name}", "dir": str(d), "reward": str(load_run(d).reward.distance)}
+    trained = {str(d): load_run(d) for d in run_dirs}  # each run's config, read once
+    runs = [{"name": f"{k}_{d.name}", "dir": str(d), "reward": str(trained[str(d)].reward.distance)}
             for k, d in enumerate(run_dirs)]  # fmt: skip
     cells = [(run, obj, pert) for run in runs for pert in cfg.perturbations for obj in cfg.objects]
-    configs = [cell_config(cfg, Path(run["dir"]), load_run(Path(run["dir"])), obj, pert) for run, obj, pert in cells]
+    configs = [cell_config(cfg, Path(run["dir"]), trained[run["dir"]], obj, pert) for run, obj, pert in cells]
     results = {}
     for (run, obj, pert), cell in zip(cells, configs, strict=True):  # all configs checked before the first one runs
         log.info("evaluating %s on %s, perturbation %s", run["name"], obj, pert)
