@@ -7,7 +7,9 @@ synchronisation, so it sits inside the captured control step.
 
 from __future__ import annotations
 
+import mujoco_warp
 import warp as wp
+from newton.solvers import SolverMuJoCo
 
 ROLE_NONE = wp.constant(0)
 ROLE_RECEIVER = wp.constant(1)
@@ -70,6 +72,16 @@ def accumulate_contact_forces(
         wp.atomic_add(receiver_giver_force, world, f)
 
 
+_CONVERGENCE_LIMITS = mujoco_warp.OverflowType.ITERATIONS | mujoco_warp.OverflowType.LS_ITERATIONS
+CAPACITY_OVERFLOW_BITS = wp.constant(
+    int(mujoco_warp.OverflowType.ALL & ~_CONVERGENCE_LIMITS)
+    | int(SolverMuJoCo.OverflowBits.CONTACT_PIPELINE | SolverMuJoCo.OverflowBits.SOLVER_NCONMAX)
+)
+"""Bits of the solver's overflow observable that mean contacts or constraints were dropped. The solver
+and line-search iteration limits share the bitmask but only mean an unconverged step: they are not
+counted (in grasps the line search often stops at ``ls_iterations``)."""
+
+
 @wp.kernel
 def count_overflows(
     overflow_bits: wp.array(dtype=wp.int32),
@@ -78,5 +90,5 @@ def count_overflows(
 ):
     """Count, per world, the physics steps whose contact or constraint buffers overflowed."""
     w = wp.tid()
-    if overflow_bits[w] != 0:
+    if (overflow_bits[w] & CAPACITY_OVERFLOW_BITS) != 0:
         overflow_count[w] = overflow_count[w] + 1
