@@ -10,12 +10,13 @@ from newton.solvers import SolverMuJoCo
 
 from handover.sim.contacts import count_overflows
 
-CAPACITY = [
-    *(flag for flag in mujoco_warp.OverflowType
-      if flag not in (mujoco_warp.OverflowType.ITERATIONS, mujoco_warp.OverflowType.LS_ITERATIONS)),
-    *SolverMuJoCo.OverflowBits,
-]  # fmt: skip
 CONVERGENCE = [mujoco_warp.OverflowType.ITERATIONS, mujoco_warp.OverflowType.LS_ITERATIONS]
+# Single-bit flags only: before Python 3.11, iterating a Flag class also yields NONE and ALL.
+CAPACITY = [
+    flag
+    for flag in [*mujoco_warp.OverflowType, *SolverMuJoCo.OverflowBits]
+    if int(flag).bit_count() == 1 and flag not in CONVERGENCE
+]
 
 
 def _count(bits_per_step: list[list[int]], device: str) -> np.ndarray:
