@@ -54,7 +54,6 @@ def run_scene_bench(args: argparse.Namespace) -> list[dict]:
             scene.step()
         wp.synchronize()
         elapsed = time.perf_counter() - t3
-        overflows = int(scene.overflow_count.numpy().sum())
         row = {
             "device": str(scene.device),
             "device_name": scene.device.name,
@@ -64,7 +63,9 @@ def run_scene_bench(args: argparse.Namespace) -> list[dict]:
             "first_step_s": round(t2 - t1, 2),
             "env_steps_per_s": round(worlds * args.steps / elapsed),
             "physics_steps_per_s": round(worlds * args.steps * sim.substeps / elapsed),
-            "overflowing_world_steps": overflows,
+            # physics steps summed over worlds; neither counter is reset during the bench
+            "overflowing_world_steps": int(scene.overflow_count.numpy().sum()),
+            "iteration_limited_world_steps": int(scene.iteration_limit_count.numpy().sum()),
             "finite": bool(np.isfinite(scene.state.body_q.numpy()).all()),
             **_memory(scene.device),
         }

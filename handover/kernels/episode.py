@@ -43,19 +43,23 @@ EPISODE_LOG_KEYS = (
     "/episode/final_target_distance_translation",
     "/episode/final_target_distance_rotation",
     "/episode/contact_overflows",
+    "/episode/iteration_limit_steps",
     "/episode/return",
     *(f"/reward/{term}" for term in REWARD_TERM_NAMES),
 )
 """Per-episode statistics, averaged over the episodes that ended since the last read. Flags are
 rates; ``length`` and ``time_to_grasp`` (grasped episodes only) are in seconds; distances are the
 last step's d(hand, grasp) and d(grasp, target) (total, translation [m], rotation); ``/reward/*``
-are the episode sums of each reward term. Non-finite episodes count only in ``nonfinite_resets``."""
+are the episode sums of each reward term; ``contact_overflows`` and ``iteration_limit_steps`` count the
+episode's physics steps that dropped contacts/constraints and that stopped unconverged at an iteration
+limit. Non-finite episodes count only in ``nonfinite_resets``."""
 
 LOG_FLAGS = wp.constant(0)  # success, grasp, drop, timeout, three fails, nonfinite: slots 0-7
 LOG_LENGTH = wp.constant(EPISODE_LOG_KEYS.index("/episode/length"))
 LOG_TIME_TO_GRASP = wp.constant(EPISODE_LOG_KEYS.index("/episode/time_to_grasp"))
 LOG_DISTANCES = wp.constant(EPISODE_LOG_KEYS.index("/episode/final_distance"))
 LOG_OVERFLOWS = wp.constant(EPISODE_LOG_KEYS.index("/episode/contact_overflows"))
+LOG_ITERATION_LIMITS = wp.constant(EPISODE_LOG_KEYS.index("/episode/iteration_limit_steps"))
 LOG_RETURN = wp.constant(EPISODE_LOG_KEYS.index("/episode/return"))
 LOG_TERMS = wp.constant(LOG_RETURN + 1)
 
@@ -137,6 +141,7 @@ def record_episode_end(
     hand_distance: wp.array[wp.vec3],
     target_distance: wp.array[wp.vec3],
     overflow_count: wp.array[wp.int32],
+    iteration_limit_count: wp.array[wp.int32],
     params: TaskParams,
     # state, read and updated
     reward: wp.array[float],
@@ -186,6 +191,7 @@ def record_episode_end(
             log_value(log_sum, log_count, LOG_DISTANCES + k, hand_distance[w][k])
             log_value(log_sum, log_count, LOG_DISTANCES + 3 + k, target_distance[w][k])
         log_value(log_sum, log_count, LOG_OVERFLOWS, float(overflow_count[w]))
+        log_value(log_sum, log_count, LOG_ITERATION_LIMITS, float(iteration_limit_count[w]))
         total = float(0.0)  # noqa: UP018
         for t in range(terms.shape[1]):
             total += episode_terms[w, t]
@@ -328,14 +334,15 @@ def launch_update_episode_end(*, scene, target_distance, grasp_now, grasped, par
     )
 
 
-def launch_record_episode_end(*, outcome, terms, grasped, hand_distance, target_distance, overflow_count, params,
-                              reward, episode, dones, time_outs, reset_mask, log_sum, log_count) -> None:  # fmt: skip
+def launch_record_episode_end(*, outcome, terms, grasped, hand_distance, target_distance, overflow_count,
+                              iteration_limit_count, params, reward, episode, dones, time_outs, reset_mask, log_sum,
+                              log_count) -> None:  # fmt: skip
     """Launch :func:`record_episode_end`; ``episode`` holds the per-world episode sums (``EpisodeState``)."""
     wp.launch(
         record_episode_end,
         dim=outcome.shape[0],
-        inputs=[outcome, terms, grasped, hand_distance, target_distance, overflow_count, params, reward,
-                episode.terms, episode.grasp_step, episode.length],
+        inputs=[outcome, terms, grasped, hand_distance, target_distance, overflow_count, iteration_limit_count, params,
+                reward, episode.terms, episode.grasp_step, episode.length],
         outputs=[dones, time_outs, reset_mask, log_sum, log_count],
         device=outcome.device,
     )

@@ -72,23 +72,30 @@ def accumulate_contact_forces(
         wp.atomic_add(receiver_giver_force, world, f)
 
 
-_CONVERGENCE_LIMITS = mujoco_warp.OverflowType.ITERATIONS | mujoco_warp.OverflowType.LS_ITERATIONS
+ITERATION_LIMIT_BITS = wp.constant(
+    int(mujoco_warp.OverflowType.ITERATIONS | mujoco_warp.OverflowType.LS_ITERATIONS)
+)
+"""Bits of the solver's overflow observable that mean a physics step stopped at its solver or
+line-search iteration limit: an unconverged step, not lost contacts (grasps often hit ``ls_iterations``)."""
 CAPACITY_OVERFLOW_BITS = wp.constant(
-    int(mujoco_warp.OverflowType.ALL & ~_CONVERGENCE_LIMITS)
+    int(mujoco_warp.OverflowType.ALL & ~ITERATION_LIMIT_BITS)
     | int(SolverMuJoCo.OverflowBits.CONTACT_PIPELINE | SolverMuJoCo.OverflowBits.SOLVER_NCONMAX)
 )
-"""Bits of the solver's overflow observable that mean contacts or constraints were dropped. The solver
-and line-search iteration limits share the bitmask but only mean an unconverged step: they are not
-counted (in grasps the line search often stops at ``ls_iterations``)."""
+"""Bits of the solver's overflow observable that mean contacts or constraints were dropped."""
 
 
 @wp.kernel
-def count_overflows(
+def count_solver_flags(
     overflow_bits: wp.array(dtype=wp.int32),
     # outputs
     overflow_count: wp.array(dtype=wp.int32),
+    iteration_limit_count: wp.array(dtype=wp.int32),
 ):
-    """Count, per world, the physics steps whose contact or constraint buffers overflowed."""
+    """Count, per world, the physics steps whose contact or constraint buffers overflowed, and apart
+    from them the steps that stopped at an iteration limit (a diagnostic of solver convergence)."""
     w = wp.tid()
-    if (overflow_bits[w] & CAPACITY_OVERFLOW_BITS) != 0:
+    bits = overflow_bits[w]
+    if (bits & CAPACITY_OVERFLOW_BITS) != 0:
         overflow_count[w] = overflow_count[w] + 1
+    if (bits & ITERATION_LIMIT_BITS) != 0:
+        iteration_limit_count[w] = iteration_limit_count[w] + 1

@@ -25,7 +25,7 @@ from handover.sim.contacts import (
     ROLE_OBJECT,
     ROLE_RECEIVER,
     accumulate_contact_forces,
-    count_overflows,
+    count_solver_flags,
 )
 
 
@@ -221,6 +221,9 @@ class HandoverScene:
         self.receiver_giver_force = wp.zeros(n, dtype=wp.float32, device=dev)
         self.overflow_count = wp.zeros(n, dtype=wp.int32, device=dev)
         """Physics steps whose contact/constraint buffers overflowed, per world since its last reset."""
+        self.iteration_limit_count = wp.zeros(n, dtype=wp.int32, device=dev)
+        """Physics steps that stopped at the solver's or line search's iteration limit, per world since
+        its last reset."""
 
     # ------------------------------------------------------------------ stepping
     def simulate(self) -> None:
@@ -233,10 +236,10 @@ class HandoverScene:
                     force.zero_()
             self.solver.step(self.state, self.state, self.control, self.contacts, dt, observables=self.observables)
             wp.launch(
-                count_overflows,
+                count_solver_flags,
                 dim=self.num_envs,
                 inputs=[self.observables.overflow],
-                outputs=[self.overflow_count],
+                outputs=[self.overflow_count, self.iteration_limit_count],
                 device=self.device,
             )
         # Contacts of the last physics step of the control step are the ones the task sees.
@@ -319,7 +322,8 @@ class HandoverScene:
                 self.coords_per_world,
                 self.dofs_per_world,
             ],
-            outputs=[self.state.joint_q, self.state.joint_qd, self.control.joint_target_q, self.overflow_count],
+            outputs=[self.state.joint_q, self.state.joint_qd, self.control.joint_target_q, self.overflow_count,
+                     self.iteration_limit_count],
             device=self.device,
         )
         newton.eval_fk(self.model, self.state.joint_q, self.state.joint_qd, self.state, mask=self._articulation_mask)
@@ -377,6 +381,7 @@ class HandoverScene:
             "receiver_ground_force": t(self.receiver_ground_force),
             "receiver_giver_force": t(self.receiver_giver_force),
             "overflow_count": t(self.overflow_count),
+            "iteration_limit_count": t(self.iteration_limit_count),
         }
 
 
@@ -406,6 +411,7 @@ def _write_reset_joints(
     joint_qd: wp.array(dtype=wp.float32),
     joint_target_q: wp.array(dtype=wp.float32),
     overflow_count: wp.array(dtype=wp.int32),
+    iteration_limit_count: wp.array(dtype=wp.int32),
 ):
     w, c = wp.tid()
     if not world_mask[w]:
@@ -417,3 +423,4 @@ def _write_reset_joints(
         joint_qd[w * dofs_per_world + c] = 0.0
     if c == 0:
         overflow_count[w] = 0
+        iteration_limit_count[w] = 0

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import torch
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
 WORLDS = 4
@@ -57,10 +58,16 @@ def test_masked_reset_restores_masked_worlds_only(scene):
     moved = views["body_q"].numpy().copy()
     moved_q = views["joint_q"].numpy().copy()
     assert np.abs(moved - home_body_q).max() > 1e-3
+    # Per-episode solver counters: a reset zeroes those of the reset worlds only.
+    counters = [views["overflow_count"], views["iteration_limit_count"]]
+    for counter in counters:
+        counter[:] = torch.arange(1, WORLDS + 1, dtype=torch.int32)
 
     mask = np.array([True, False, True, False])
     scene.reset_mask.assign(mask)
     scene.reset_worlds()
+    for counter in counters:
+        np.testing.assert_array_equal(counter.numpy(), np.where(mask, 0, np.arange(1, WORLDS + 1)))
     after = views["body_q"].numpy()
     np.testing.assert_array_equal(after[~mask], moved[~mask])  # untouched, bit for bit
     np.testing.assert_array_equal(views["joint_q"].numpy()[~mask], moved_q[~mask])

@@ -64,6 +64,8 @@ def test_time_out_resets_only_that_world(env):
     before = sim["joint_q"].clone()
     # As RSL-RL's runner does with init_at_random_ep_len: assign the buffer.
     env.episode_length_buf = torch.tensor([0, env.max_episode_length - 1, 5, 0])
+    # Solver counters of the ending episode (3 and 5 steps so far) reach its log, then restart at 0.
+    sim["overflow_count"][1], sim["iteration_limit_count"][1] = 3, 5
     _, rewards, dones, extras = env.step(_zeros(env))
     assert dones.tolist() == [0, 1, 0, 0]
     assert extras["time_outs"].tolist() == [False, True, False, False]
@@ -80,6 +82,10 @@ def test_time_out_resets_only_that_world(env):
     log = extras["log"]
     assert log["/episode/timeout"] == 1.0 and log["/episode/success"] == 0.0 and log["/episode/drop"] == 0.0
     assert log["/episode/length"] == pytest.approx(env.max_episode_length * env.cfg.sim.control_dt)
+    substeps = env.cfg.sim.substeps  # the last control step may add one count per physics step
+    assert 3 <= log["/episode/contact_overflows"] <= 3 + substeps
+    assert 5 <= log["/episode/iteration_limit_steps"] <= 5 + substeps
+    assert sim["overflow_count"][1] == 0 and sim["iteration_limit_count"][1] == 0
     for term in ("approach", "contact", "manipulation", "grasp_bonus", "success_bonus"):
         assert f"/reward/{term}" in log
     assert torch.isfinite(rewards).all()
