@@ -35,6 +35,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--bank-size", type=int, default=None, help="task.bank_size (default: the task preset's)")
     parser.add_argument("--kernel-cache", default=None, help="Warp kernel cache dir (an empty one: cold start)")
     parser.add_argument("--output", default=None, help="write the results as JSON to this path")
+    parser.add_argument("overrides", nargs="*", metavar="KEY=VALUE",
+                        help="Hydra overrides of the env config, e.g. sim.solver.njmax=500")  # fmt: skip
 
 
 def _config(args: argparse.Namespace, worlds: int, graph: bool):
@@ -42,7 +44,7 @@ def _config(args: argparse.Namespace, worlds: int, graph: bool):
                  f"perturbation={args.perturbation}", f"sim.num_envs={worlds}", f"sim.use_graph={graph}"]  # fmt: skip
     if args.bank_size is not None:
         overrides.append(f"task.bank_size={args.bank_size}")
-    return compose_config(overrides)
+    return compose_config(overrides + args.overrides)
 
 
 def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
@@ -77,6 +79,9 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
         "worlds": worlds,
         "graph": graph,
         "policy": args.policy,
+        "overrides": args.overrides,
+        "njmax": cfg.sim.solver.njmax,
+        "nconmax": cfg.sim.solver.nconmax,
         "build_s": round(t1 - t0, 2),
         "first_step_s": round(t2 - t1, 2),
         "env_steps_per_s": round(worlds * args.steps / elapsed),

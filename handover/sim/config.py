@@ -33,7 +33,7 @@ class SolverConfig:
     ls_iterations: int = 10
     njmax: int = 300
     """Constraint rows per world; must fit the busiest world or constraints are dropped."""
-    nconmax: int = 100
+    nconmax: int = 120
     """Contact points per world; an overflow is counted per world in ``HandoverScene.overflow_count``."""
 
 

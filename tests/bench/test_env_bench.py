@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+from hydra.errors import ConfigCompositionException
 
 from handover.bench.__main__ import main
 
@@ -15,7 +16,7 @@ def test_env_bench_rows_for_random_and_policy_actions(tmp_path, capsys):
     for policy in ("random", "mlp"):
         out = tmp_path / f"{policy}.json"
         main(["env", "--sim", "cpu", "--world-counts", "2", "--steps", "3", "--warmup", "1", "--graph", "on",
-              "--bank-size", "64", "--policy", policy, "--output", str(out)])  # fmt: skip
+              "--bank-size", "64", "--policy", policy, "--output", str(out), "sim.solver.njmax=256"])  # fmt: skip
         (rows[policy],) = json.loads(out.read_text())
     printed = capsys.readouterr().out
     for policy, row in rows.items():
@@ -23,9 +24,15 @@ def test_env_bench_rows_for_random_and_policy_actions(tmp_path, capsys):
         assert row["policy"] == policy and row["worlds"] == 2 and row["graph"] is True and row["finite"] is True
         assert row["env_steps_per_s"] > 0 and row["bank_accepted"] > 0
         assert {"build_s", "first_step_s", "warm_build_s"} <= set(row)
+        assert row["overrides"] == ["sim.solver.njmax=256"] and row["njmax"] == 256 and row["nconmax"] == 120
 
 
 def test_unknown_policy_fails_with_the_choices(capsys):
     with pytest.raises(SystemExit):
         main(["env", "--policy", "scripted"])
     assert "invalid choice: 'scripted' (choose from 'random', 'mlp')" in capsys.readouterr().err
+
+
+def test_bad_override_names_the_key(capsys):
+    with pytest.raises(ConfigCompositionException, match="njmaxx"):
+        main(["env", "sim.solver.njmaxx=5", "--sim", "cpu", "--world-counts", "2"])
