@@ -26,6 +26,14 @@ COPY . .
 RUN --mount=type=cache,target=/root/.cache/pip \
     pip install -c requirements.lock -e ".[dev]"
 
+# CUDA kernels compiled at build time for these architectures, e.g. --build-arg CUDA_ARCHS="90 89"
+# (python -m handover.precompile, no GPU needed; minutes per architecture and format):
+# a container's first run then loads them instead of compiling for minutes. Empty: compile on first use.
+ARG CUDA_ARCHS=""
+# hadolint ignore=SC2086
+RUN if [ -n "$CUDA_ARCHS" ]; then python -m handover.precompile --arch $CUDA_ARCHS \
+    && chown -R 1000:1000 "$WARP_CACHE_PATH"; fi
+
 # Set last: a new revision must not invalidate the install layer. There is no .git in the image
 # (.dockerignore), so handover.logging records this revision in every metrics file.
 ARG GIT_REVISION=unknown
