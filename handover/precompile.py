@@ -1,5 +1,5 @@
 """Compile the env's CUDA kernels ahead of time, on any machine (no GPU needed):
-``python -m handover.precompile --arch 90 [--cache-dir DIR] [--formats cubin ptx] [--objects ...] [KEY=VALUE ...]``.
+``python -m handover.precompile --arch 90 [--kernel-cache DIR] [--formats cubin ptx] [--objects ...] [KEY=VALUE ...]``.
 
 A cold GPU run spends minutes compiling Warp kernels (Newton, MuJoCo-Warp, this package's) before its
 first step. This tool builds the env on the Warp CPU device with two worlds for each object, steps it, so
@@ -32,7 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--formats", nargs="+", choices=FORMATS, default=list(FORMATS))
     parser.add_argument("--objects", nargs="+", choices=OBJECTS, default=OBJECTS,
                         help="conf/object presets whose scenes are built (meshes specialise kernels)")  # fmt: skip
-    parser.add_argument("--cache-dir", default=None, help="Warp kernel cache dir (default: Warp's)")
+    parser.add_argument("--kernel-cache", default=None, help="Warp kernel cache dir (default: Warp's)")
     parser.add_argument("--steps", type=int, default=3, help="env steps per object, random actions")
     parser.add_argument("overrides", nargs="*", metavar="KEY=VALUE", help="Hydra overrides of conf/train.yaml")
 
@@ -71,8 +71,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     import warp as wp
 
-    if args.cache_dir:
-        wp.config.kernel_cache_dir = args.cache_dir
+    if args.kernel_cache:
+        wp.config.kernel_cache_dir = args.kernel_cache
     wp.init()
     supported = wp.get_cuda_supported_archs()
     unsupported = sorted(set(args.arch) - set(supported))

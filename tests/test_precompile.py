@@ -33,5 +33,5 @@ def test_stepping_the_env_loads_the_task_and_solver_modules():
 def test_unsupported_arch_is_refused_with_the_allowed_ones(tmp_path, monkeypatch):
     monkeypatch.setattr(wp.config, "kernel_cache_dir", wp.config.kernel_cache_dir)  # restored afterwards
     with pytest.raises(SystemExit, match=r"--arch \[91\]: not an architecture .* allowed: \[.*90.*\]"):
-        main(["--arch", "91", "--cache-dir", str(tmp_path)])
+        main(["--arch", "91", "--kernel-cache", str(tmp_path)])
     assert not list(tmp_path.rglob("wp_*")), "nothing is compiled"
