@@ -167,7 +167,7 @@ def run_kernels_bench(args: argparse.Namespace) -> dict[str, Any]:
     import torch
     import warp as wp
 
-    wp.config.quiet = True
+    wp.config.log_level = wp.LOG_WARNING  # no module-load lines between the timings
     wp.init()
     if args.torch_threads > 0:
         torch.set_num_threads(args.torch_threads)
