@@ -31,7 +31,7 @@ class SolverConfig:
     impratio: float = 10.0
     iterations: int = 20
     ls_iterations: int = 10
-    njmax: int = 300
+    njmax: int = 450
     """Constraint rows per world; must fit the busiest world or constraints are dropped."""
     nconmax: int = 120
     """Contact points per world; an overflow is counted per world in ``HandoverScene.overflow_count``."""
