@@ -9,7 +9,9 @@ cache. A GPU machine with the same Warp version and that cache (``WARP_CACHE_PAT
 modules instead of compiling them. Warp writes CUBIN when the CUDA driver is older than its toolkit and
 PTX otherwise (``warp.config.cuda_output``): ``--formats`` makes both by default. Artifacts already in
 the cache are kept, so a rerun after a code change compiles only the changed modules. Launches with their own
-``block_dim`` (MuJoCo-Warp's tiled kernels) have other hashes on the GPU and still compile there.
+``block_dim`` (tiled kernels) hash with it: the CPU run keeps each launch's ``block_dim``
+(``warp.config.enable_cpu_blocks``) and every variant is compiled. Kernels specialised on the world count
+(MuJoCo-Warp's broadphase) still compile on the GPU.
 Overrides are Hydra overrides of ``conf/train.yaml``, for the modules of a non-default config.
 """
 
@@ -38,30 +40,46 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def load_env_modules(objects: list[str], overrides: list[str], steps: int) -> list:
-    """Build and step a 2-world CPU env per object; the Warp modules loaded on the way."""
+    """Build and step a 2-world CPU env per object; the Warp modules loaded on the way.
+
+    CPU launches normally run with ``block_dim`` 1; keeping the requested one records in each module's
+    ``hashers`` the ``block_dim`` variants a GPU run loads.
+    """
     import torch
+    import warp as wp
     from warp._src.context import user_modules  # Warp's registry of modules; no public accessor
 
     from handover.task import make_env
 
     generator = torch.Generator().manual_seed(0)
-    for name in objects:
-        cfg = compose_config([*overrides, f"object={name}", "sim=cpu", "sim.num_envs=2", "task.bank_size=16"])
-        env = make_env(cfg)
-        for _ in range(steps):
-            env.step(torch.rand((env.num_envs, env.num_actions), generator=generator) * 2 - 1)
-        del env
+    cpu_blocks, wp.config.enable_cpu_blocks = wp.config.enable_cpu_blocks, True
+    try:
+        for name in objects:
+            cfg = compose_config([*overrides, f"object={name}", "sim=cpu", "sim.num_envs=2", "task.bank_size=16"])
+            env = make_env(cfg)
+            for _ in range(steps):
+                env.step(torch.rand((env.num_envs, env.num_actions), generator=generator) * 2 - 1)
+            del env
+    finally:
+        wp.config.enable_cpu_blocks = cpu_blocks
     return [module for module in user_modules.values() if module.execs]
 
 
 def compile_modules(modules: list, archs: list[int], formats: list[str]) -> list[Path]:
-    """Compile each module for every arch and format into the kernel cache; the artifact paths."""
+    """Compile each module, in its default ``block_dim`` and every one it was launched with, for every arch
+    and format into the kernel cache; the artifact paths."""
     import warp as wp
 
     artifacts = []
     for module in modules:
-        for fmt in formats:
-            artifacts += wp.compile_aot_module(module, arch=archs, use_ptx=fmt == "ptx")
+        default_block_dim = module.options["block_dim"]
+        try:
+            for block_dim in sorted({default_block_dim, *module.hashers}):  # hashers: one per block_dim used
+                module.options["block_dim"] = block_dim  # compile_aot_module builds the default variant
+                for fmt in formats:
+                    artifacts += wp.compile_aot_module(module, arch=archs, use_ptx=fmt == "ptx")
+        finally:
+            module.options["block_dim"] = default_block_dim
     return artifacts
 
 
