@@ -1,15 +1,16 @@
-"""``python -m handover.bench {kernels,scene,env}``: speed and memory benchmarks (results in docs/benchmarks.md)."""
+"""``python -m handover.bench {kernels,scene,env,train}``: speed and memory benchmarks (docs/benchmarks.md)."""
 
 from __future__ import annotations
 
 import argparse
 
-from handover.bench import env, kernels, scene
+from handover.bench import env, kernels, scene, train
 
 BENCHES = {
     "kernels": (kernels.add_arguments, kernels.run_kernels_bench, "reward kernels vs PyTorch"),
     "scene": (scene.add_arguments, scene.run_scene_bench, "bare scene env-steps/s"),
     "env": (env.add_arguments, env.run_env_bench, "HandoverEnv steps/s with random actions"),
+    "train": (train.add_arguments, train.run_train_bench, "PPO training env-steps/s (rollout + update)"),
 }
 
 

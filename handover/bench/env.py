@@ -16,32 +16,41 @@ import json
 import time
 from pathlib import Path
 
+from handover.bench.common import gpu_memory, use_kernel_cache
 from handover.sim.config import compose_config
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
+def add_task_arguments(parser: argparse.ArgumentParser) -> None:
+    """The arguments the env and training benches share: which env and agent, where results go."""
     parser.add_argument("--world-counts", type=int, nargs="+", default=[1024, 4096])
     parser.add_argument("--sim", default="gpu", help="preset in conf/sim/ (gpu or cpu)")
     parser.add_argument("--object", default="prism")
     parser.add_argument("--reward", default="dq")
     parser.add_argument("--perturbation", default="none")
-    parser.add_argument("--policy", choices=["random", "mlp"], default="random",
-                        help="uniform random actions, or the agent's (untrained) actor: env + inference")  # fmt: skip
-    parser.add_argument("--agent", default="default", help="preset in conf/agent/ for --policy mlp")
-    parser.add_argument("--graph", choices=["on", "off", "both"], default="both",
-                        help="replay one captured graph per step, step eagerly, or measure both")  # fmt: skip
-    parser.add_argument("--steps", type=int, default=200, help="timed env steps")
-    parser.add_argument("--warmup", type=int, default=10, help="untimed env steps after the first")
+    parser.add_argument("--agent", default="default", help="preset in conf/agent/ (its policy network)")
     parser.add_argument("--bank-size", type=int, default=None, help="task.bank_size (default: the task preset's)")
     parser.add_argument("--kernel-cache", default=None, help="Warp kernel cache dir (an empty one: cold start)")
     parser.add_argument("--output", default=None, help="write the results as JSON to this path")
     parser.add_argument("overrides", nargs="*", metavar="KEY=VALUE",
-                        help="Hydra overrides of the env config, e.g. sim.solver.njmax=500")  # fmt: skip
+                        help="Hydra overrides of the train config, e.g. sim.solver.njmax=500")  # fmt: skip
 
 
-def _config(args: argparse.Namespace, worlds: int, graph: bool):
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_task_arguments(parser)
+    parser.add_argument("--policy", choices=["random", "mlp"], default="random",
+                        help="uniform random actions, or the agent's (untrained) actor: env + inference")  # fmt: skip
+    parser.add_argument("--graph", choices=["on", "off", "both"], default="both",
+                        help="replay one captured graph per step, step eagerly, or measure both")  # fmt: skip
+    parser.add_argument("--steps", type=int, default=200, help="timed env steps")
+    parser.add_argument("--warmup", type=int, default=10, help="untimed env steps after the first")
+
+
+def task_config(args: argparse.Namespace, worlds: int, *extra: str):
+    """``conf/train.yaml`` composed with the bench's choices, ``worlds`` worlds, ``extra`` and then the
+    user's overrides."""
     overrides = [f"sim={args.sim}", f"object={args.object}", f"reward={args.reward}", f"agent={args.agent}",
-                 f"perturbation={args.perturbation}", f"sim.num_envs={worlds}", f"sim.use_graph={graph}"]  # fmt: skip
+                 f"perturbation={args.perturbation}", f"num_envs={worlds}", f"sim.num_envs={worlds}",
+                 *extra]  # fmt: skip
     if args.bank_size is not None:
         overrides.append(f"task.bank_size={args.bank_size}")
     return compose_config(overrides + args.overrides)
@@ -54,7 +63,7 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
     from handover.task import make_env
 
     t0 = time.perf_counter()
-    cfg = _config(args, worlds, graph)
+    cfg = task_config(args, worlds, f"sim.use_graph={graph}")
     env = make_env(cfg)
     wp.synchronize()
     t1 = time.perf_counter()
@@ -89,9 +98,7 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
         "bank_rejection_rate": round(env.bank.rejection_rate, 3),
         "finite": bool(torch.isfinite(obs["policy"]).all() and torch.isfinite(rewards).all()),
     }
-    if device.is_cuda:
-        free, total = torch.cuda.mem_get_info(device.ordinal)
-        row["gpu_memory_used_gib"] = round((total - free) / 2**30, 2)
+    row.update(gpu_memory(device))
     del env
     return row
 
@@ -111,10 +118,7 @@ def _policy(kind: str, cfg, env):
 
 def run_env_bench(args: argparse.Namespace) -> list[dict]:
     """Run every (world count, graph mode) case; print one line per case and return the rows."""
-    import warp as wp
-
-    if args.kernel_cache:
-        wp.config.kernel_cache_dir = args.kernel_cache
+    use_kernel_cache(args.kernel_cache)
     modes = {"on": [True], "off": [False], "both": [True, False]}[args.graph]
     results = []
     for worlds in args.world_counts:

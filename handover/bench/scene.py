@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from handover.bench.common import gpu_memory
+
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--world-counts", type=int, nargs="+", default=[1024, 4096])
@@ -67,7 +69,7 @@ def run_scene_bench(args: argparse.Namespace) -> list[dict]:
             "overflowing_world_steps": int(scene.overflow_count.numpy().sum()),
             "iteration_limited_world_steps": int(scene.iteration_limit_count.numpy().sum()),
             "finite": bool(np.isfinite(scene.state.body_q.numpy()).all()),
-            **_memory(scene.device),
+            **gpu_memory(scene.device),
         }
         results.append(row)
         print(" ".join(f"{k}={v}" for k, v in row.items()), flush=True)
@@ -75,12 +77,3 @@ def run_scene_bench(args: argparse.Namespace) -> list[dict]:
     if args.output:
         Path(args.output).write_text(json.dumps(results, indent=2))
     return results
-
-
-def _memory(device) -> dict:
-    if not device.is_cuda:
-        return {}
-    import torch
-
-    free, total = torch.cuda.mem_get_info(device.ordinal)
-    return {"gpu_memory_used_gib": round((total - free) / 2**30, 2)}
