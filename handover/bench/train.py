@@ -7,7 +7,8 @@ Warp module), then ``--iterations`` timed ones. The runner has no run dir, so no
 checkpoints, no metrics. Each row gives the median iteration's env-steps/s (``num_envs`` x
 ``num_steps_per_env`` / its wall time) and its split into collection and learning, as RSL-RL times them.
 ``start_s`` is from the start of the first case to the end of its first iteration: the start-up a
-training run pays before its first update (the interpreter's start and Hydra's excluded).
+training run pays before its first update (imports of Warp, Newton, torch and RSL-RL included; the
+interpreter's start and argument parsing not).
 """
 
 from __future__ import annotations

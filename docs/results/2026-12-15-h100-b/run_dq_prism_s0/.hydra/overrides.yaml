@@ -1,0 +1,7 @@
+- num_envs=8192
+- time_budget_s=110
+- save_interval=50
+- resume=/tmp/runs/dq_prism_s0
+- reward=dq
+- object=prism
+- seed=0
