@@ -11,7 +11,8 @@ PTX otherwise (``warp.config.cuda_output``): ``--formats`` makes both by default
 the cache are kept, so a rerun after a code change compiles only the changed modules. Launches with their own
 ``block_dim`` (tiled kernels) hash with it: the CPU run keeps each launch's ``block_dim``
 (``warp.config.enable_cpu_blocks``) and every variant is compiled. Kernels specialised on the world count
-(MuJoCo-Warp's broadphase) still compile on the GPU.
+(MuJoCo-Warp's broadphase) and three others still compile on the GPU: 11 modules, 7 s on an H100
+(docs/benchmarks.md).
 Overrides are Hydra overrides of ``conf/train.yaml``, for the modules of a non-default config.
 """
 
