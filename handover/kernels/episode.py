@@ -44,6 +44,7 @@ EPISODE_LOG_KEYS = (
     "/episode/final_target_distance_rotation",
     "/episode/contact_overflows",
     "/episode/iteration_limit_steps",
+    "/episode/drop_after_grasp",
     "/episode/return",
     *(f"/reward/{term}" for term in REWARD_TERM_NAMES),
 )
@@ -52,7 +53,8 @@ rates; ``length`` and ``time_to_grasp`` (grasped episodes only) are in seconds; 
 last step's d(hand, grasp) and d(grasp, target) (total, translation [m], rotation); ``/reward/*``
 are the episode sums of each reward term; ``contact_overflows`` and ``iteration_limit_steps`` count the
 episode's physics steps that dropped contacts/constraints and that stopped unconverged at an iteration
-limit. Non-finite episodes count only in ``nonfinite_resets``."""
+limit; ``drop_after_grasp`` is the share of episodes dropped once the grasp held (the rest of ``drop`` fell
+before any grasp, out of the giver's hand). Non-finite episodes count only in ``nonfinite_resets``."""
 
 LOG_FLAGS = wp.constant(0)  # success, grasp, drop, timeout, three fails, nonfinite: slots 0-7
 LOG_LENGTH = wp.constant(EPISODE_LOG_KEYS.index("/episode/length"))
@@ -60,6 +62,7 @@ LOG_TIME_TO_GRASP = wp.constant(EPISODE_LOG_KEYS.index("/episode/time_to_grasp")
 LOG_DISTANCES = wp.constant(EPISODE_LOG_KEYS.index("/episode/final_distance"))
 LOG_OVERFLOWS = wp.constant(EPISODE_LOG_KEYS.index("/episode/contact_overflows"))
 LOG_ITERATION_LIMITS = wp.constant(EPISODE_LOG_KEYS.index("/episode/iteration_limit_steps"))
+LOG_DROP_AFTER_GRASP = wp.constant(EPISODE_LOG_KEYS.index("/episode/drop_after_grasp"))
 LOG_RETURN = wp.constant(EPISODE_LOG_KEYS.index("/episode/return"))
 LOG_TERMS = wp.constant(LOG_RETURN + 1)
 
@@ -179,7 +182,9 @@ def record_episode_end(
     if finite:
         log_value(log_sum, log_count, LOG_FLAGS + 0, wp.where((out & OUTCOME_SUCCESS) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 1, wp.where(grasped[w], 1.0, 0.0))
-        log_value(log_sum, log_count, LOG_FLAGS + 2, wp.where((out & OUTCOME_DROP) != 0, 1.0, 0.0))
+        dropped = (out & OUTCOME_DROP) != 0
+        log_value(log_sum, log_count, LOG_FLAGS + 2, wp.where(dropped, 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_DROP_AFTER_GRASP, wp.where(dropped and grasped[w], 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 3, wp.where((out & TERMINAL) == 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 4, wp.where((out & OUTCOME_TOOL_LOW) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 5, wp.where((out & OUTCOME_TOOL_FAST) != 0, 1.0, 0.0))
