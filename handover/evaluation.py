@@ -94,13 +94,15 @@ def classify_episode(record: EpisodeRecord, thresholds: Thresholds) -> str:
 
 
 def fail_reason(record: EpisodeRecord) -> str:
-    """The §9 ending of a non-success episode, for the report."""
+    """The §9 ending of a non-success episode, for the report; a drop or time-out after the grasp held is
+    ``drop_after_grasp`` / ``timeout_after_grasp`` (the two ways a grasped handover fails)."""
     bits = record.outcome_bits
     for name, bit in (("drop", ek.OUTCOME_DROP), ("tool_low", ek.OUTCOME_TOOL_LOW),
                       ("tool_fast", ek.OUTCOME_TOOL_FAST), ("receiver_ground", ek.OUTCOME_RECEIVER_GROUND),
                       ("nonfinite", ek.OUTCOME_NONFINITE), ("timeout", ek.OUTCOME_TIMEOUT)):  # fmt: skip
         if bits & bit:
-            return name
+            grasped = name in ("drop", "timeout") and bits & ek.OUTCOME_GRASPED
+            return f"{name}_after_grasp" if grasped else name
     return "success" if bits & ek.OUTCOME_SUCCESS else "not_ended"
 
 

@@ -64,17 +64,20 @@ def test_wilson_interval_known_values():
 
 
 def test_summary_counts_percentages_and_table():
+    grasped = ek.OUTCOME_GRASPED
     records = [episode(SUCCESS), episode(SUCCESS, overflow_steps=2), episode(ek.OUTCOME_DROP),
-               episode(ek.OUTCOME_TIMEOUT)]
+               episode(ek.OUTCOME_TIMEOUT), episode(ek.OUTCOME_DROP | grasped), episode(ek.OUTCOME_TIMEOUT | grasped),
+               episode(ek.OUTCOME_TOOL_FAST | grasped)]  # fmt: skip
     summary = summarize(records, THRESHOLDS)
     counts = {name: row["count"] for name, row in summary["outcomes"].items()}
-    assert counts == {"success": 1, "indetermination": 1, "fail": 2, "total_success": 2}
-    assert summary["outcomes"]["fail"]["percent"] == 50.0
-    assert summary["endings"] == {"success": 1, "indetermination": 1, "drop": 1, "timeout": 1}
+    assert counts == {"success": 1, "indetermination": 1, "fail": 5, "total_success": 2}
+    assert summary["outcomes"]["fail"]["percent"] == pytest.approx(500 / 7)
+    assert summary["endings"] == {"success": 1, "indetermination": 1, "drop": 1, "timeout": 1,
+                                  "drop_after_grasp": 1, "timeout_after_grasp": 1, "tool_fast": 1}  # fmt: skip
     assert summary["anomalies_of_successes"] == {"interpenetration": 0, "snatch": 0, "overflow": 1}
     assert summary["thresholds"]["snatch_speed"] == 1.0
     table = markdown_table(summary, "t")
-    assert "| total_success | 2 | 50.0 |" in table and "snatch_speed = 1.0" in table
+    assert "| total_success | 2 | 28.6 |" in table and "snatch_speed = 1.0" in table
 
 
 def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
