@@ -10,7 +10,7 @@ solver:
   impratio: 10.0
   iterations: 20
   ls_iterations: 10
-  njmax: 450      # 300 overflowed in training, 450 still does as rarely; it costs 1.6 % (docs/benchmarks.md)
+  njmax: 450      # 300 overflowed in training and 450 still does, at the same rate; it costs 1.6 % (docs/benchmarks.md)
   nconmax: 120
 # PD drives [N·m/rad, N·m·s/rad, N·m]: the code's PhysX stiffness and effort; damping retuned for
 # MuJoCo-Warp (docs/deviations.md). The receiver's targets are measured angles + increments, so a joint
