@@ -14,7 +14,7 @@ algorithm:
   gamma: 0.99
   lam: 0.95
   clip_param: 0.2
-  entropy_coef: 0.01
+  entropy_coef: 0.0            # 0.01 let the action std grow to 12 on the GPU (docs/benchmarks.md)
   value_loss_coef: 1.0
   use_clipped_value_loss: true
   max_grad_norm: 1.0

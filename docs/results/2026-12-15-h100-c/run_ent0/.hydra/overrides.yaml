@@ -1,0 +1,4 @@
+- num_envs=8192
+- time_budget_s=430
+- save_interval=50
+- agent.algorithm.entropy_coef=0.0

@@ -1,0 +1,6 @@
+- num_envs=8192
+- time_budget_s=430
+- save_interval=50
+- agent.algorithm.entropy_coef=0.0
+- task.critic_obs=true
+- agent.obs_groups.critic=[policy,critic]
