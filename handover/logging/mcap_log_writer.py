@@ -9,6 +9,8 @@ app sets::
     train_cfg["logger"] = {
         "class_name": "handover.logging:McapLogWriter",
         "env_steps_per_iteration": env.num_envs * train_cfg["num_steps_per_env"],
+        "resumed_iteration": -1,  # a resume sets these two from the checkpoint
+        "resumed_env_steps": 0,
         "run_config": OmegaConf.to_yaml(cfg, resolve=True),
         "file_name": next_metrics_file_name(log_dir),  # metrics.mcap; metrics.resume-<k>.mcap on resume
     }

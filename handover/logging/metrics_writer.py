@@ -8,9 +8,10 @@ maps to channel ``Episode`` too, so everything the env reports lands in ``Episod
 
     {"iteration": 3, "env_steps": 98304, "surrogate": -0.01, "value": 0.5, "entropy": 2.8}
 
-with ``env_steps = (iteration + 1) * env_steps_per_iteration``, the env steps collected by the end
-of that iteration (0-based, as RSL-RL counts). Callers that count steps themselves use
-:meth:`McapMetricsWriter.log_iteration` with ``env_steps=``.
+with ``env_steps`` the env steps collected by the end of that iteration (0-based, as RSL-RL counts):
+:func:`env_steps_by`, i.e. ``(iteration + 1) * env_steps_per_iteration`` for a fresh run, and counted
+on from the checkpoint's own count for a resumed one, whose world count may differ. Callers that
+count steps themselves use :meth:`McapMetricsWriter.log_iteration` with ``env_steps=``.
 
 This module does not import RSL-RL (nor torch); :class:`~handover.logging.McapLogWriter` adds the
 RSL-RL ``LogWriter`` base class on top.
@@ -36,6 +37,14 @@ UNGROUPED_CHANNEL = "Other"
 """Channel of tags that have no ``/``."""
 
 RESERVED_FIELDS = ("iteration", "env_steps")
+
+
+def env_steps_by(
+    iteration: int, *, env_steps_per_iteration: int, resumed_iteration: int = -1, resumed_env_steps: int = 0
+) -> int:
+    """Env steps collected by the end of ``iteration``: those of the checkpoint the run resumed from
+    (its last iteration ``resumed_iteration``; -1 and 0 for a fresh run) plus the iterations since."""
+    return resumed_env_steps + (iteration - resumed_iteration) * env_steps_per_iteration
 
 
 def split_tag(tag: str) -> tuple[str, str]:
@@ -89,6 +98,8 @@ class McapMetricsWriter:
         log_dir: Run directory (RSL-RL passes it).
         env_steps_per_iteration: Env steps collected per iteration over all processes:
             ``num_envs * num_steps_per_env * world_size``.
+        resumed_iteration: Last iteration of the checkpoint a resumed run started from; -1 if fresh.
+        resumed_env_steps: Env steps that checkpoint had collected; 0 if fresh.
         file_name: File to create in ``log_dir``; it must not exist (see :func:`next_metrics_file_name`).
         run_config: The resolved app config as YAML text (``OmegaConf.to_yaml(cfg, resolve=True)``).
         chunk_size: Uncompressed bytes per MCAP chunk.
@@ -102,18 +113,31 @@ class McapMetricsWriter:
         log_dir: str | Path,
         *,
         env_steps_per_iteration: int,
+        resumed_iteration: int = -1,
+        resumed_env_steps: int = 0,
         file_name: str = METRICS_FILE_NAME,
         run_config: str | None = None,
         chunk_size: int = CHUNK_SIZE_BYTES,
     ) -> None:
         self.log_dir = Path(log_dir)
         self.env_steps_per_iteration = env_steps_per_iteration
+        self.resumed_iteration = resumed_iteration
+        self.resumed_env_steps = resumed_env_steps
         metadata = run_metadata()
         if run_config is not None:
             metadata["config"] = {"yaml": run_config}
         self.file = McapFile(self.log_dir / file_name, metadata=metadata, chunk_size=chunk_size)
         self._pending_iteration: int | None = None
         self._pending: dict[str, float] = {}
+
+    def env_steps_at(self, iteration: int) -> int:
+        """Env steps collected by the end of ``iteration`` (:func:`env_steps_by`)."""
+        return env_steps_by(
+            iteration,
+            env_steps_per_iteration=self.env_steps_per_iteration,
+            resumed_iteration=self.resumed_iteration,
+            resumed_env_steps=self.resumed_env_steps,
+        )
 
     @property
     def path(self) -> Path:
@@ -129,10 +153,10 @@ class McapMetricsWriter:
             iteration: Learning iteration (0-based).
             scalars: ``{tag: value}``; tags map to channels as the module docstring says.
             env_steps: Env steps collected by the end of this iteration; defaults to
-                ``(iteration + 1) * env_steps_per_iteration``.
+                :meth:`env_steps_at`.
         """
         if env_steps is None:
-            env_steps = (iteration + 1) * self.env_steps_per_iteration
+            env_steps = self.env_steps_at(iteration)
         by_channel: dict[str, dict[str, float]] = {}
         for tag, value in scalars.items():
             channel, field = split_tag(tag)

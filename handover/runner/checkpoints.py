@@ -2,8 +2,9 @@
 
 A checkpoint is RSL-RL 6.1.0's dict (``actor_state_dict``, ``critic_state_dict``,
 ``optimizer_state_dict``, ``iter``, ``infos``); ``infos["rng"]`` holds the torch, CUDA, NumPy and
-Python RNG states at the time of saving. Everything in it is a tensor or a plain Python value, so
-it loads with ``torch.load(..., weights_only=True)``.
+Python RNG states at the time of saving, ``infos["env_steps"]`` the env steps collected by then.
+Everything in it is a tensor or a plain Python value, so it loads with
+``torch.load(..., weights_only=True)``.
 """
 
 from __future__ import annotations

@@ -65,6 +65,8 @@ def runner_config(cfg: DictConfig, *, env_steps_per_iteration: int, metrics_file
     train_cfg["logger"] = {
         "class_name": "handover.logging:McapLogWriter",
         "env_steps_per_iteration": env_steps_per_iteration,
+        "resumed_iteration": -1,  # HandoverRunner.load sets both from the checkpoint
+        "resumed_env_steps": 0,
         "run_config": OmegaConf.to_yaml(cfg, resolve=True),
         "file_name": metrics_file,
     }

@@ -18,6 +18,7 @@ from rsl_rl.env import VecEnv
 from rsl_rl.runners import OnPolicyRunner
 from rsl_rl.utils.logger import Logger
 
+from handover.logging.metrics_writer import env_steps_by
 from handover.runner.checkpoints import (
     check_state_shapes,
     checkpoint_name,
@@ -33,6 +34,15 @@ log = logging.getLogger(__name__)
 
 SUCCESS_LOG_KEY = "/episode/success"
 """The env's ``extras["log"]`` key shown as "success" in the progress line (success rate of ended episodes)."""
+
+
+ENV_STEP_COUNT_KEYS = ("env_steps_per_iteration", "resumed_iteration", "resumed_env_steps")
+"""The keys of ``train_cfg["logger"]`` that count env steps (:func:`handover.logging.metrics_writer.env_steps_by`)."""
+
+
+def env_steps_at(train_cfg: dict, iteration: int) -> int:
+    """Env steps collected by the end of ``iteration``, counted as the metrics writer counts them."""
+    return env_steps_by(iteration, **{key: train_cfg["logger"][key] for key in ENV_STEP_COUNT_KEYS})
 
 
 class TimeBudgetExhausted(Exception):
@@ -76,7 +86,7 @@ class ProgressLogger(Logger):
             "it %d/%d | %d env steps | %.0f steps/s | return %s | success %s | ETA %s",
             it,
             total_it - 1,
-            (it + 1) * collection_size,
+            env_steps_at(self.cfg, it),
             collection_size / iteration_time,
             f"{statistics.mean(returns):.3g}" if returns else "-",
             f"{success:.3f}" if success is not None else "-",
@@ -164,8 +174,9 @@ class HandoverRunner(OnPolicyRunner):
                 self.save(str(Path(self.logger.log_dir) / checkpoint_name(self.current_learning_iteration)))
 
     def save(self, path: str, infos: dict | None = None) -> None:
-        """Write the checkpoint with the RNG states in ``infos["rng"]`` and the env's ``state_dict()`` (if it
-        has one) in ``infos["env"]``; refuse an existing file.
+        """Write the checkpoint with the RNG states in ``infos["rng"]``, the env steps collected in
+        ``infos["env_steps"]`` and the env's ``state_dict()`` (if it has one) in ``infos["env"]``;
+        refuse an existing file.
 
         RSL-RL saves the last iteration a second time when it is also a periodic one; that repeat
         is skipped.
@@ -173,9 +184,14 @@ class HandoverRunner(OnPolicyRunner):
         key = os.path.realpath(path)
         if key in self._saved and self._saved[key] == self.current_learning_iteration:
             return
+        iteration = self.current_learning_iteration  # None: a runner that has not learned
         data = self.alg.save()
-        data["iter"] = self.current_learning_iteration
-        data["infos"] = {**(infos or {}), "rng": rng_state()}
+        data["iter"] = iteration
+        data["infos"] = {
+            **(infos or {}),
+            "rng": rng_state(),
+            "env_steps": env_steps_at(self.cfg, -1 if iteration is None else iteration),
+        }
         if hasattr(self.env, "state_dict"):  # env state a resume needs (the curriculum level)
             data["infos"]["env"] = self.env.state_dict()
         write_checkpoint(data, path)
@@ -185,7 +201,7 @@ class HandoverRunner(OnPolicyRunner):
     def load(
         self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None
     ) -> dict:
-        """Restore model, optimiser, normaliser, iteration, RNG and env states from a checkpoint.
+        """Restore model, optimiser, normaliser, iteration, env-step count, RNG and env states from a checkpoint.
 
         Unlike ``OnPolicyRunner.load`` the file is read with ``weights_only=True``, by default onto
         the CPU (``load_state_dict`` copies the tensors to the model's and optimiser's device).
@@ -198,9 +214,16 @@ class HandoverRunner(OnPolicyRunner):
         loaded = read_checkpoint(path, map_location=map_location or "cpu")
         check_state_shapes("actor", loaded["actor_state_dict"], self.alg.get_policy())
         check_state_shapes("critic", loaded["critic_state_dict"], self.alg._raw_critic)  # not torch.compile's wrapper
-        if self.alg.load(loaded, load_cfg, strict):
-            self.current_learning_iteration = loaded["iter"]
         infos = loaded["infos"] or {}
+        if self.alg.load(loaded, load_cfg, strict) and loaded["iter"] is not None:
+            self.current_learning_iteration = loaded["iter"]
+            # The metrics count on from the checkpoint's env steps, whatever this run's world count.
+            # Checkpoints written before the count was saved assume the same world count.
+            logger_cfg = self.cfg["logger"]
+            logger_cfg["resumed_iteration"] = loaded["iter"]
+            logger_cfg["resumed_env_steps"] = infos.get(
+                "env_steps", (loaded["iter"] + 1) * logger_cfg["env_steps_per_iteration"]
+            )
         if "rng" in infos and self.gpu_global_rank == 0:
             set_rng_state(infos["rng"])
         if "env" in infos and hasattr(self.env, "load_state_dict"):

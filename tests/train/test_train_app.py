@@ -81,6 +81,33 @@ def test_resume_continues_at_the_next_iteration_in_a_new_run_dir(trained_run, tm
     assert sorted(path.name for path in old_dir.iterdir()) == old_files
 
 
+def test_resume_with_another_world_count_counts_env_steps_on_from_the_checkpoint(trained_run, tmp_path):
+    """Resuming the 4-world run (16 env steps per iteration) with 8 worlds adds 32 per iteration to
+    the 48 the checkpoint collected, in the metrics, the progress line and the new checkpoints."""
+    old_dir, _ = trained_run
+    assert read_checkpoint(old_dir / "model_2.pt")["infos"]["env_steps"] == 48
+    new_dir = tmp_path / "resumed"
+    eight_worlds = [override for override in TINY if not override.startswith("num_envs=")] + ["num_envs=8"]
+    resume = [f"resume={old_dir}", f"hydra.run.dir={new_dir}"]
+    check_ok(run_app(*eight_worlds, "max_iterations=5", "save_interval=1", *resume))
+
+    for channel in METRIC_CHANNELS:
+        assert read_metrics(new_dir)[channel]["env_steps"].tolist() == [80, 112]
+    assert "it 4/4 | 112 env steps" in (new_dir / "train.log").read_text()
+    assert read_checkpoint(new_dir / "model_4.pt")["infos"]["env_steps"] == 112
+
+
+def test_checkpoint_without_an_env_step_count_assumes_the_same_world_count(trained_run, tmp_path):
+    """A checkpoint written before ``infos["env_steps"]`` existed counts (iteration + 1) x this run's steps."""
+    run_dir, _ = trained_run
+    checkpoint = read_checkpoint(run_dir / "model_1.pt")
+    del checkpoint["infos"]["env_steps"]
+    write_checkpoint(checkpoint, tmp_path / "old.pt")
+    runner = _tiny_runner(tmp_path)
+    runner.load(str(tmp_path / "old.pt"))
+    assert (runner.cfg["logger"]["resumed_iteration"], runner.cfg["logger"]["resumed_env_steps"]) == (1, 32)
+
+
 def _tiny_runner(tmp_path, *overrides: str) -> HandoverRunner:
     cfg = compose_train(*TINY, *overrides)
     settle_sim(cfg)
