@@ -15,6 +15,10 @@ from tensordict import TensorDict
 
 from handover.logging import read_metadata, read_tables
 from handover.sim.config import compose_config
+from handover.task.env import POLICY_OBS_DIM
+
+CRITIC_OBS_DIM = 68
+"""Width of the privileged ``critic`` group of the default scene (docs/task.md)."""
 
 REPO_DIR = Path(__file__).resolve().parents[2]
 SMALL = ["sim=cpu", "episodes=4", "task.episode_length=40", "task.bank_size=64"]
@@ -110,26 +114,27 @@ def test_recording_opens_with_every_body_animated(scripted_run):
 
 
 class _ObsOnlyEnv(VecEnv):
-    """Just enough of a VecEnv to build a runner (and save its untrained checkpoint) for ``obs_dim`` observations."""
+    """Just enough of a VecEnv to build a runner (and save its untrained checkpoint) for observation groups of
+    the given sizes."""
 
-    def __init__(self, obs_dim: int):
+    def __init__(self, group_dims: dict[str, int]):
         self.num_envs, self.num_actions, self.max_episode_length, self.device = 2, 9, 8, "cpu"
         self.episode_length_buf = torch.zeros(2, dtype=torch.long)
-        self.obs_dim, self.cfg = obs_dim, {}
+        self.group_dims, self.cfg = group_dims, {}
 
     def get_observations(self):
-        return TensorDict({"policy": torch.zeros(2, self.obs_dim)}, batch_size=[2])
+        return TensorDict({name: torch.zeros(2, dim) for name, dim in self.group_dims.items()}, batch_size=[2])
 
     def step(self, actions):
         raise NotImplementedError
 
 
-def _save_checkpoint(cfg: DictConfig, obs_dim: int, path: Path) -> None:
+def _save_checkpoint(cfg: DictConfig, group_dims: dict[str, int], path: Path) -> None:
     from handover.runner import HandoverRunner, runner_config
 
     train_cfg = runner_config(OmegaConf.create({"agent": cfg.agent, "save_interval": 1}),
                               env_steps_per_iteration=16, metrics_file="unused.mcap")  # fmt: skip
-    HandoverRunner(_ObsOnlyEnv(obs_dim), train_cfg, None, "cpu").save(str(path))
+    HandoverRunner(_ObsOnlyEnv(group_dims), train_cfg, None, "cpu").save(str(path))
 
 
 @pytest.mark.slow
@@ -137,7 +142,7 @@ def test_fitting_checkpoint_is_evaluated(tmp_path):
     from handover.evaluate import run_evaluation
 
     cfg = compose_evaluate(*SMALL, f"checkpoint={tmp_path}")  # a run dir: its latest model_<it>.pt
-    _save_checkpoint(cfg, 17, tmp_path / "model_0.pt")
+    _save_checkpoint(cfg, {"policy": POLICY_OBS_DIM}, tmp_path / "model_0.pt")
     summary = run_evaluation(cfg, tmp_path / "eval")
     assert summary["episodes"] == 4 and summary["config"]["policy"] == "checkpoint"
     assert (tmp_path / "eval" / "eval.json").exists() and (tmp_path / "eval" / "eval.md").exists()
@@ -147,12 +152,25 @@ def test_fitting_checkpoint_is_evaluated(tmp_path):
 
 
 @pytest.mark.slow
+def test_privileged_actor_is_fed_the_groups_it_was_trained_on(tmp_path):
+    """An actor trained on ``[policy, critic]`` (docs/training.md, beyond the paper) gets both groups again: fed
+    the 17 policy values alone, its checkpoint would be refused as another observation size."""
+    from handover.evaluate import run_evaluation
+
+    privileged = ["task.critic_obs=true", "agent.obs_groups.actor=[policy,critic]",
+                  "agent.obs_groups.critic=[policy,critic]"]  # fmt: skip
+    cfg = compose_evaluate(*SMALL, *privileged, f"checkpoint={tmp_path / 'model_0.pt'}")
+    _save_checkpoint(cfg, {"policy": POLICY_OBS_DIM, "critic": CRITIC_OBS_DIM}, tmp_path / "model_0.pt")
+    assert run_evaluation(cfg, tmp_path / "eval")["episodes"] == 4
+
+
+@pytest.mark.slow
 def test_checkpoint_of_another_observation_size_is_refused(tmp_path):
     from handover.evaluate import run_evaluation
     from handover.runner import CheckpointMismatchError
 
     cfg = compose_evaluate(*SMALL, f"checkpoint={tmp_path / 'model_0.pt'}")
-    _save_checkpoint(cfg, 5, tmp_path / "model_0.pt")
+    _save_checkpoint(cfg, {"policy": 5}, tmp_path / "model_0.pt")
     mismatch = r"actor\.mlp\.0\.weight: checkpoint \(\d+, 5\), model \(\d+, 17\)"
     with pytest.raises(CheckpointMismatchError, match=mismatch):
         run_evaluation(cfg, tmp_path)

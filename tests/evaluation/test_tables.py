@@ -9,6 +9,7 @@ from omegaconf import OmegaConf
 from handover.logging import McapMetricsWriter
 from handover.sim.config import compose_config
 from handover.tables import run_tables
+from handover.task.env import POLICY_OBS_DIM
 from tests.evaluation.test_evaluate_app import _save_checkpoint
 
 RUN = ["sim=cpu", "task.episode_length=40", "task.bank_size=64"]
@@ -23,7 +24,7 @@ def make_run(run_dir: Path, reward: str) -> Path:
     cfg = compose_app("train", *RUN, f"reward={reward}")
     with McapMetricsWriter(run_dir, env_steps_per_iteration=16, run_config=OmegaConf.to_yaml(cfg, resolve=True)) as w:
         w.log_iteration(0, {"Loss/surrogate": 0.1})
-    _save_checkpoint(cfg, 17, run_dir / "model_0.pt")
+    _save_checkpoint(cfg, {"policy": POLICY_OBS_DIM}, run_dir / "model_0.pt")
     return run_dir
 
 

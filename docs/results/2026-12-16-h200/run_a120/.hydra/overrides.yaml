@@ -1,0 +1,4 @@
+- num_envs=8192
+- time_budget_s=545
+- save_interval=50
+- reward.alpha=120

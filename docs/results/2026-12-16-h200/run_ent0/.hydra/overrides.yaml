@@ -1,0 +1,5 @@
+- num_envs=8192
+- time_budget_s=545
+- save_interval=50
+- agent.algorithm.entropy_coef=0.0
+- resume=.gpu/r/ent0_model_175.pt
