@@ -19,6 +19,7 @@ from handover.assets import GIVER, RECEIVER, SENSOR_LINKS, object_usd_path, robo
 from handover.assets.robots import HAND_JOINTS, RobotSpec
 from handover.sim.config import ObjectConfig, SceneConfig, SimConfig
 from handover.sim.contacts import (
+    ITERATION_LIMIT_BITS,
     ROLE_GIVER,
     ROLE_GIVER_HAND,
     ROLE_GROUND,
@@ -95,6 +96,10 @@ class HandoverScene:
             njmax=s.njmax,
             nconmax=s.nconmax,
         )
+        if not s.print_iteration_limits:
+            # Counted per episode from the OVERFLOW observable either way (/episode/iteration_limit_steps);
+            # MuJoCo-Warp prints one line per world and physics step that stops at a limit.
+            self.solver.mjw_model.opt.warn_overflow &= ~ITERATION_LIMIT_BITS
         self.state = self.model.state()
         self.control = self.model.control()
         pipeline = newton.CollisionPipeline(self.model, rigid_contact_max=self.solver.get_max_contact_count())

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -90,6 +91,31 @@ def test_giver_holds_object_for_three_seconds(object_name):
     assert drift.max() < 0.005, drift
     assert (views["giver_object_force"].numpy() > 0).all()
     assert (views["overflow_count"].numpy() == 0).all()
+
+
+@pytest.mark.parametrize("printed", [False, True])
+def test_iteration_limits_are_counted_and_printed_only_on_request(printed, capfd):
+    """With one solver and one line-search iteration every world stops at a limit within a few steps: the
+    scene counts those steps either way, and MuJoCo-Warp prints them only with ``print_iteration_limits``."""
+    import ctypes
+
+    from handover.sim.scene import HandoverScene
+
+    sim, scene_cfg, obj = _configs()
+    sim.solver = replace(sim.solver, iterations=1, ls_iterations=1, print_iteration_limits=printed)
+    scene = HandoverScene(sim, scene_cfg, obj)
+    _reset_all(scene)
+    capfd.readouterr()
+    for _ in range(5):
+        scene.step()
+    ctypes.CDLL(None).fflush(None)  # the kernels' printf writes through C stdio
+    limited = scene.torch_views()["iteration_limit_count"].numpy()
+    notices = capfd.readouterr().out.count("iterations limit reached")
+    assert (limited > 0).all()
+    if printed:
+        assert notices >= limited.sum()  # a step can stop at both limits: two lines
+    else:
+        assert notices == 0
 
 
 def test_object_on_ground_reads_its_weight():
