@@ -37,7 +37,7 @@ class SolverConfig:
     """Contact points per world; an overflow is counted per world in ``HandoverScene.overflow_count``."""
     print_iteration_limits: bool = False
     """Let MuJoCo-Warp print its "iterations limit reached" notices, one line per world and physics step that
-    stops at ``iterations`` or ``ls_iterations`` (tens of thousands a minute in a grasping training run). The
+    stops at ``iterations`` or ``ls_iterations`` (about 6,000 a minute in a grasping training run). The
     steps are counted either way, in ``HandoverScene.iteration_limit_count``."""
 
 

@@ -13,12 +13,15 @@ from omegaconf import DictConfig, OmegaConf
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
+from handover.assets import SENSOR_LINKS
+from handover.assets.robots import HAND_JOINTS
+from handover.kernels.task_frames import CRITIC_FIXED_COLUMNS
 from handover.logging import read_metadata, read_tables
 from handover.sim.config import compose_config
 from handover.task.env import POLICY_OBS_DIM
 
-CRITIC_OBS_DIM = 68
-"""Width of the privileged ``critic`` group of the default scene (docs/task.md)."""
+CRITIC_OBS_DIM = CRITIC_FIXED_COLUMNS + len(HAND_JOINTS) + len(SENSOR_LINKS)
+"""Width of the privileged ``critic`` group, as the env lays it out (68, docs/task.md)."""
 
 REPO_DIR = Path(__file__).resolve().parents[2]
 SMALL = ["sim=cpu", "episodes=4", "task.episode_length=40", "task.bank_size=64"]
