@@ -116,7 +116,8 @@ class TorchReward:
         approach = m * torch.exp(-cfg.k * d) / (1.0 + count)
         approach = torch.where(m_man, approach, approach / cfg.not_maneuver_divisor)
         approach = torch.where(grasped, 0.0, approach)
-        manipulation = torch.where(grasped, cfg.alpha * torch.exp(-cfg.k * d_tgt), 0.0)
+        paid = grasped & (grasp_now | (not cfg.manipulation_needs_hold))
+        manipulation = torch.where(paid, cfg.alpha * torch.exp(-cfg.k * d_tgt), 0.0)
         grasp_bonus = torch.where(grasped & ~self.grasp_paid, cfg.grasp_bonus, 0.0)
         success_bonus = torch.where(success & ~self.success_paid, cfg.success_bonus, 0.0)
 

@@ -112,6 +112,9 @@ class RewardConfig:
     """One-time bonus when the grasp first holds [-] (code)."""
     success_bonus: float = 300.0
     """One-time bonus on success [-] (code)."""
+    manipulation_needs_hold: bool = False
+    """Pay alpha exp(-k d_TGT) only on steps whose contacts meet the grasp condition themselves (beyond
+    the paper, whose sticky grasp keeps paying it once the receiver has let go)."""
     not_maneuver_divisor: float = 3.0
     """Divisor of the approach term when m_MAN is false [-] (code: 3)."""
     grasp_threshold: float = 0.4
@@ -133,6 +136,8 @@ class RewardConfig:
         for name in ("psi", "mu", "beta", "k", "alpha", "grasp_bonus", "success_bonus"):
             _require_finite(name, getattr(self, name), minimum=0.0)
         _require_finite("not_maneuver_divisor", self.not_maneuver_divisor, minimum=0.0, strict=True)
+        if not isinstance(self.manipulation_needs_hold, bool):
+            raise ValueError(f"reward.manipulation_needs_hold={self.manipulation_needs_hold!r}: must be true or false")
         _require_finite("grasp_threshold", self.grasp_threshold, minimum=0.0)
         weight_to_units("grasp_threshold", self.grasp_threshold)
         _require_finite("contact_force_threshold", self.contact_force_threshold, minimum=0.0)

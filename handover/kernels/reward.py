@@ -8,7 +8,8 @@ Per policy step and world (current step's poses and contacts; the authors' code 
   strictly above ``grasp_threshold``; the step on which it first holds already counts as grasped
   and pays ``grasp_bonus`` once;
 * before the grasp: r = m eta exp(-k d) [/ not_maneuver_divisor when m_MAN is false] + c . w_c;
-* after the grasp:  r = alpha exp(-k d_TGT) + c . w_c;
+* after the grasp:  r = alpha exp(-k d_TGT) + c . w_c; with ``manipulation_needs_hold`` the first
+  term only on steps whose own contacts meet the grasp condition (beyond the paper);
 * ``success_bonus`` once per episode, on the first step whose ``success`` flag is set.
 
 The reward is the sum of the terms in :data:`REWARD_TERM_NAMES`, written per world. The kernel
@@ -59,6 +60,8 @@ class RewardParams:
     """One-time success bonus [-]."""
     not_maneuver_divisor: wp.float32
     """Divisor of the approach term when m_MAN is false [-]."""
+    manipulation_needs_hold: wp.int32
+    """1: the manipulation term only on steps that meet the grasp condition themselves."""
     grasp_threshold_units: wp.int32
     """Grasp threshold on the non-thumb weighted contact sum, in micro-units."""
 
@@ -71,6 +74,7 @@ def reward_params_from_config(cfg: RewardConfig) -> RewardParams:
     params.grasp_bonus = cfg.grasp_bonus
     params.success_bonus = cfg.success_bonus
     params.not_maneuver_divisor = cfg.not_maneuver_divisor
+    params.manipulation_needs_hold = int(cfg.manipulation_needs_hold)
     params.grasp_threshold_units = cfg.grasp_threshold_units
     return params
 
@@ -133,12 +137,14 @@ def compute_handover_reward(
     m_man = robots_distance[i] > object_distance[i] and back_distance[i][0] > d
     # NaN (a state never reset) compares false: not approaching.
     approaching = d < prev_distance[i]
-    is_grasped = grasped[i] or contact_grasp(tally, params.grasp_threshold_units)
+    holds_now = contact_grasp(tally, params.grasp_threshold_units)
+    is_grasped = grasped[i] or holds_now
 
     approach_term = 0.0
     manipulation_term = 0.0
     if is_grasped:
-        manipulation_term = params.alpha * wp.exp(-params.k * target_distance[i][0])
+        if holds_now or params.manipulation_needs_hold == 0:
+            manipulation_term = params.alpha * wp.exp(-params.k * target_distance[i][0])
     else:
         m = -1.0
         if approaching and m_man:

@@ -107,10 +107,11 @@ def random_config(rng) -> RewardConfig:
     )
 
 
-def test_random_steps_match_reference(rng, device):
+@pytest.mark.parametrize("needs_hold", [False, True])
+def test_random_steps_match_reference(rng, device, needs_hold):
     """Chain three steps of random inputs from a random state; compare everything with the reference."""
     n = 1024
-    cfg = random_config(rng)
+    cfg = replace(random_config(rng), manipulation_needs_hold=needs_hold)
     h = RewardHarness(n, cfg, device)
     s = len(ALLEGRO_LAYOUT)
     state0 = {
@@ -220,6 +221,23 @@ def test_grasp_bonus_once_and_manipulation_phase_is_sticky(device):
             assert terms[0, TERM["approach"]] > 0.0
     assert bonuses == [0.0, 0.0, 150.0, 0.0, 0.0, 0.0]
     assert phases == [PHASE["approach"], PHASE["handover"]] + [PHASE["manipulation"]] * 4
+
+
+def test_manipulation_needs_hold_pays_only_steps_that_hold(device):
+    """With the option, a sticky grasp whose contacts are gone earns no manipulation term; without, it does."""
+    paid = {}
+    for needs_hold in (False, True):
+        h = RewardHarness(1, replace(RewardConfig(), manipulation_needs_hold=needs_hold), device)
+        h.reset(True, 1.0)
+        grip = contacts_of("thumb", "proximal")
+        paid[needs_hold] = [
+            h.step(d=0.3, d_back=0.4, d_tgt=0.5, contact=contact)[1][0, TERM["manipulation"]]
+            for contact in (grip, contacts_of(), contacts_of("palm"), grip)
+        ]
+        assert h.state.grasped.numpy()[0]
+    held = 12.0 * np.exp(-2.0 * 0.5)
+    np.testing.assert_allclose(paid[False], [held] * 4, rtol=1e-6)
+    np.testing.assert_allclose(paid[True], [held, 0.0, 0.0, held], rtol=1e-6)
 
 
 def test_success_bonus_paid_once(device):

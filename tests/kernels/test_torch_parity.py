@@ -16,10 +16,11 @@ from ._helpers import ALLEGRO_LAYOUT, random_poses
 from .test_graph_safety import make_buffers, step
 
 
+@pytest.mark.parametrize("needs_hold", [False, True])
 @pytest.mark.parametrize("distance", ["dq", "euler", "matrix"])
-def test_torch_reward_matches_warp(distance, rng):
+def test_torch_reward_matches_warp(distance, needs_hold, rng):
     """Two steps with a masked reset in between: rewards, terms and state agree to float32 precision."""
-    cfg = RewardConfig(distance=distance)
+    cfg = RewardConfig(distance=distance, manipulation_needs_hold=needs_hold)
     n = 1024
     b = make_buffers(rng, n, "cpu")
     b["dparams"], b["rparams"] = distance_params_from_config(cfg), reward_params_from_config(cfg)

@@ -31,7 +31,8 @@ def reset(state: WorldState, distance: float) -> WorldState:
 def step(state: WorldState, *, d, d_back, d_tgt, d_robots, d_obj, contact, weights, thumb, success, cfg):
     """Return (reward, terms dict, new state) for one world.
 
-    ``cfg`` needs k, alpha, grasp_bonus, success_bonus, not_maneuver_divisor, grasp_threshold.
+    ``cfg`` needs k, alpha, grasp_bonus, success_bonus, not_maneuver_divisor, grasp_threshold,
+    manipulation_needs_hold.
     """
     active = [bool(c) for c in contact]
     count = sum(active)
@@ -49,7 +50,8 @@ def step(state: WorldState, *, d, d_back, d_tgt, d_robots, d_obj, contact, weigh
     terms = dict.fromkeys(TERMS, 0.0)
     terms["contact"] = float(weighted)
     if grasped:
-        terms["manipulation"] = cfg.alpha * math.exp(-cfg.k * d_tgt)
+        if grasp_now or not cfg.manipulation_needs_hold:
+            terms["manipulation"] = cfg.alpha * math.exp(-cfg.k * d_tgt)
     else:
         m = 1.0 if (approaching and m_man) else -1.0
         value = m * math.exp(-cfg.k * d) / (1.0 + count)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+
 import numpy as np
 import pytest
 import torch
@@ -91,8 +93,12 @@ def test_time_out_resets_only_that_world(env):
     assert torch.isfinite(rewards).all()
 
 
-def test_episode_statistics_split_drops_before_and_after_the_grasp(env):
-    """The ending flags of four crafted episodes: dropped before the grasp, dropped after it, success, time-out."""
+@pytest.mark.parametrize("success_counts_as_timeout", [False, True])
+def test_episode_statistics_split_drops_before_and_after_the_grasp(env, success_counts_as_timeout):
+    """The ending flags of four crafted episodes: dropped before the grasp, dropped after it, success, time-out.
+
+    A success is bootstrapped like a time-out only when `task.success_counts_as_timeout` asks for it.
+    """
     import handover.kernels.episode as ek
     from handover.task.buffers import EpisodeState
 
@@ -103,16 +109,19 @@ def test_episode_statistics_split_drops_before_and_after_the_grasp(env):
                     ek.OUTCOME_TIMEOUT])  # fmt: skip
     episode = EpisodeState.allocate(WORLDS, len(ek.REWARD_TERM_NAMES), "cpu")
     log_sum, log_count = (wp.zeros(len(ek.EPISODE_LOG_KEYS), dtype=wp.float32) for _ in range(2))
-    dones = wp.zeros(WORLDS, dtype=wp.int64)
+    dones, time_outs = wp.zeros(WORLDS, dtype=wp.int64), wp.zeros(WORLDS, dtype=wp.bool)
+    params = copy.copy(env._params)  # the env's own struct stays as it was built
+    params.success_counts_as_timeout = int(success_counts_as_timeout)
     ek.launch_record_episode_end(
         outcome=outcome, terms=wp.zeros((WORLDS, len(ek.REWARD_TERM_NAMES)), dtype=wp.float32),
         grasped=wp.array([False, True, True, False], dtype=wp.bool), hand_distance=wp.zeros(WORLDS, dtype=wp.vec3),
         target_distance=wp.zeros(WORLDS, dtype=wp.vec3), overflow_count=ints([0] * WORLDS),
-        iteration_limit_count=ints([0] * WORLDS), params=env._params, reward=wp.zeros(WORLDS, dtype=wp.float32),
-        episode=episode, dones=dones, time_outs=wp.zeros(WORLDS, dtype=wp.bool),
+        iteration_limit_count=ints([0] * WORLDS), params=params, reward=wp.zeros(WORLDS, dtype=wp.float32),
+        episode=episode, dones=dones, time_outs=time_outs,
         reset_mask=wp.zeros(WORLDS, dtype=wp.bool), log_sum=log_sum, log_count=log_count,
     )  # fmt: skip
     assert dones.numpy().tolist() == [1, 1, 1, 1]
+    assert time_outs.numpy().tolist() == [False, False, success_counts_as_timeout, True]
     rates = dict(zip(ek.EPISODE_LOG_KEYS, log_sum.numpy() / log_count.numpy(), strict=True))
     expected = {"drop": 0.5, "drop_after_grasp": 0.25, "grasp": 0.5, "success": 0.25, "timeout": 0.25}
     assert {key: rates[f"/episode/{key}"] for key in expected} == expected
