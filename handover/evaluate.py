@@ -7,7 +7,8 @@ worlds) episodes, each classified by :func:`handover.evaluation.classify_episode
 docs/evaluation.md). The output dir (the Hydra run dir) gets ``eval.json`` (counts, percentages, 95 %
 Wilson intervals, thresholds, per-episode records), ``eval.md`` (the table), ``eval.mcap`` (channel
 ``episodes``: one row per episode; channel ``distances``: per step, of every world in an evaluated
-episode, ``grasped`` and the total / translation / rotation of d(hand, grasp) and d(grasp, target))
+episode, ``grasped``, the receiver-hand sensors touching the object, the giver-object contact force
+and the total / translation / rotation of d(hand, grasp) and d(grasp, target))
 and, with ``record=N``, ``recording/recording.usdc`` (:mod:`handover.recording`). Existing files are
 never overwritten.
 """
@@ -126,7 +127,9 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
         worlds_now = torch.nonzero(measured).flatten()
         if len(worlds_now):
             row = {"step": step, "world": worlds_now, "episode": tracker.count[worlds_now],
-                   "t": tracker.steps[worlds_now], "grasped": views["grasped"][worlds_now].bool()}  # fmt: skip
+                   "t": tracker.steps[worlds_now], "grasped": views["grasped"][worlds_now].bool(),
+                   "receiver_contacts": views["contact"][worlds_now].sum(1),
+                   "giver_object_force": bodies["giver_object_force"][worlds_now]}  # fmt: skip
             for frame in DISTANCE_FRAMES:
                 d = views[f"{frame}_distance"][worlds_now].cpu().numpy()
                 row.update({f"{frame}_{part}": d[:, c] for c, part in enumerate(DISTANCE_PARTS)})

@@ -80,7 +80,12 @@ def test_scripted_evaluation_writes_readable_results(scripted_run):
     assert [list(t) for t in distances["t"]] == [[t] * 4 for t in range(40)] + [[t] * 2 for t in range(40)]
     assert [list(k) for k in distances["episode"]] == [[0] * 4] * 40 + [[1] * 2] * 40
     assert all(min(d) > 0 for d in distances["hand_total"]) and all(min(d) > 0 for d in distances["target_total"])
-    assert all(len(g) == len(w) for g, w in zip(distances["grasped"], distances["world"], strict=True))
+    for column in ("grasped", "receiver_contacts", "giver_object_force"):
+        assert all(len(c) == len(w) for c, w in zip(distances[column], distances["world"], strict=True)), column
+    # the scripted receiver touches the object, and the giver presses on it from the first step (the
+    # reset state, t = 0, has no contacts solved yet)
+    assert max(max(c) for c in distances["receiver_contacts"]) > 0
+    assert min(distances["giver_object_force"][1]) > 0
     assert "versions" in read_metadata(run_dir / "eval.mcap")
 
 
