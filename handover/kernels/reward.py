@@ -137,13 +137,13 @@ def compute_handover_reward(
     m_man = robots_distance[i] > object_distance[i] and back_distance[i][0] > d
     # NaN (a state never reset) compares false: not approaching.
     approaching = d < prev_distance[i]
-    holds_now = contact_grasp(tally, params.grasp_threshold_units)
-    is_grasped = grasped[i] or holds_now
+    grasp_now = contact_grasp(tally, params.grasp_threshold_units)
+    is_grasped = grasped[i] or grasp_now
 
     approach_term = 0.0
     manipulation_term = 0.0
     if is_grasped:
-        if holds_now or params.manipulation_needs_hold == 0:
+        if grasp_now or params.manipulation_needs_hold == 0:
             manipulation_term = params.alpha * wp.exp(-params.k * target_distance[i][0])
     else:
         m = -1.0
