@@ -141,9 +141,9 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     with torch.inference_mode():
         # every episode ends by its time-out, so the world with the largest quota finishes in this many steps
         for step in range(1, int(quota.max()) * env.max_episode_length + 1):
-            obs, _, dones, _ = env.step(act(obs))
+            obs, rewards, dones, _ = env.step(act(obs))
             tracker.update(dones, views["outcome"], bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm],
-                           bodies["giver_object_force"], bodies["overflow_count"])  # fmt: skip
+                           bodies["giver_object_force"], bodies["overflow_count"], rewards)  # fmt: skip
             if on_dones is not None:
                 on_dones(dones)
             if not bool(tracker.pending.any()):

@@ -68,6 +68,8 @@ class EpisodeRecord:
     """[m/s] world speed while touching the giver."""
     overflow_steps: int = 0
     """Physics steps with overflowed contact/constraint buffers."""
+    episode_return: float = 0.0
+    """Sum of the env's rewards over the episode, its ending step included (the evaluated reward config)."""
 
 
 def anomalies(record: EpisodeRecord, thresholds: Thresholds) -> list[str]:
@@ -120,7 +122,8 @@ def wilson_interval(count: int, total: int, z: float = 1.959964) -> tuple[float,
 
 
 def summarize(records: list[EpisodeRecord], thresholds: Thresholds) -> dict:
-    """Counts, percentages and Wilson intervals of the outcomes (and of total success), plus the thresholds."""
+    """Counts, percentages and Wilson intervals of the outcomes (and of total success), the endings with their
+    mean episode returns, the anomalies of the successes and the thresholds."""
     labels = [classify_episode(r, thresholds) for r in records]
     n = len(records)
     counts = {name: labels.count(name) for name in OUTCOMES}
@@ -131,13 +134,16 @@ def summarize(records: list[EpisodeRecord], thresholds: Thresholds) -> dict:
         outcomes[name] = {"count": count, "percent": 100.0 * count / n if n else 0.0,
                           "ci95_percent": [100.0 * low, 100.0 * high]}  # fmt: skip
     reasons: dict[str, int] = {}
+    return_sums: dict[str, float] = {}
     for record, label in zip(records, labels, strict=True):
         key = fail_reason(record) if label == "fail" else label
         reasons[key] = reasons.get(key, 0) + 1
+        return_sums[key] = return_sums.get(key, 0.0) + record.episode_return
     anomaly_counts = {a: sum(a in anomalies(r, thresholds) for r in records if r.outcome_bits & ek.OUTCOME_SUCCESS)
                       for a in ("interpenetration", "snatch", "overflow")}  # fmt: skip
-    return {"episodes": n, "outcomes": outcomes, "endings": reasons, "anomalies_of_successes": anomaly_counts,
-            "thresholds": asdict(thresholds)}  # fmt: skip
+    mean_returns = {key: return_sums[key] / count for key, count in reasons.items()}
+    return {"episodes": n, "outcomes": outcomes, "endings": reasons, "mean_return_by_ending": mean_returns,
+            "anomalies_of_successes": anomaly_counts, "thresholds": asdict(thresholds)}  # fmt: skip
 
 
 def markdown_table(summary: dict, title: str) -> str:
@@ -147,7 +153,9 @@ def markdown_table(summary: dict, title: str) -> str:
     for name, row in summary["outcomes"].items():
         low, high = row["ci95_percent"]
         lines.append(f"| {name} | {row['count']} | {row['percent']:.1f} | {low:.1f}-{high:.1f} |")
+    mean_returns = {k: f"{v:.1f}" for k, v in sorted(summary["mean_return_by_ending"].items())}
     lines += ["", "Endings: " + _joined(dict(sorted(summary["endings"].items()))),
+              "Mean episode return by ending: " + _joined(mean_returns),
               "Anomalies among §9 successes: " + _joined(summary["anomalies_of_successes"]),
               "Thresholds: " + _joined(summary["thresholds"], " = "), ""]  # fmt: skip
     return "\n".join(lines)
@@ -189,6 +197,7 @@ class EpisodeTracker:
         self.max_in_giver = torch.zeros(n, slots, device=device)
         self.max_touching = torch.zeros(n, slots, device=device)
         self.overflow = torch.zeros(n, slots, dtype=torch.int64, device=device)
+        self.episode_return = torch.zeros(n, slots, device=device)
         # per world: the episode in progress
         self.count = torch.zeros(n, dtype=torch.int64, device=device)
         """Episodes of each world finished so far (the index of the one in progress)."""
@@ -196,6 +205,7 @@ class EpisodeTracker:
         """Control steps taken in each world's episode in progress."""
         self._in_giver, self._touching = torch.zeros(n, device=device), torch.zeros(n, device=device)
         self._overflow = torch.zeros(n, dtype=torch.int64, device=device)
+        self._return = torch.zeros(n, device=device)
         # the last window_steps object centres (world, giver palm frame); row _oldest is window_steps old
         self._history = torch.zeros(2, self.window_steps, n, 3, device=device)
         self._oldest = 0
@@ -210,8 +220,10 @@ class EpisodeTracker:
         self._history[:] = torch.stack([object_p, _rotate_inverse(palm[:, 3:], object_p - palm[:, :3])])[:, None]
 
     def update(self, dones: torch.Tensor, outcome: torch.Tensor, object_p: torch.Tensor, palm: torch.Tensor,
-               giver_force: torch.Tensor, overflow_count: torch.Tensor) -> torch.Tensor:  # fmt: skip
-        """Add one control step (values after ``env.step``); returns the mask of the worlds measured on it."""
+               giver_force: torch.Tensor, overflow_count: torch.Tensor,
+               reward: torch.Tensor) -> torch.Tensor:  # fmt: skip
+        """Add one control step (values after ``env.step``, ``reward`` its rewards); returns the mask of the
+        worlds measured on it."""
         pending = self.pending
         ended = pending & (dones > 0)
         live = pending & ~ended  # the ended worlds' bodies are already reset
@@ -223,15 +235,16 @@ class EpisodeTracker:
         self._in_giver = torch.where(touching, self._in_giver.maximum(speed_in_giver), self._in_giver)
         # overflow_count is cumulative since the world's reset (and zeroed by it)
         self._overflow = torch.where(live, self._overflow.maximum(overflow_count.long()), self._overflow)
+        self._return += torch.where(pending, reward, 0.0)  # an ending step's reward is its episode's (RSL-RL)
         self.steps += pending.long()
         slot = ended[:, None] & (self._slot[None, :] == self.count[:, None])  # no host sync
         for done, current in ((self.outcome, outcome.long()), (self.length, self.steps),
                               (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
-                              (self.overflow, self._overflow)):  # fmt: skip
+                              (self.overflow, self._overflow), (self.episode_return, self._return)):  # fmt: skip
             done.copy_(torch.where(slot, current[:, None], done))
         # the ended worlds start their next episode from the state these values already show
         self.count += ended.long()
-        for current in (self.steps, self._in_giver, self._touching, self._overflow):
+        for current in (self.steps, self._in_giver, self._touching, self._overflow, self._return):
             current.masked_fill_(ended, 0)
         self._history[:, self._oldest] = now
         self._history = torch.where(ended[None, None, :, None], now[:, None], self._history)
@@ -245,8 +258,8 @@ class EpisodeTracker:
         cols = [torch.where(in_progress, current[:, None], done).cpu().tolist() for done, current in (
             (self.outcome, torch.zeros_like(self.steps)), (self.length, self.steps),
             (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
-            (self.overflow, self._overflow))]  # fmt: skip
+            (self.overflow, self._overflow), (self.episode_return, self._return))]  # fmt: skip
         return [EpisodeRecord(world=w, episode=k, outcome_bits=cols[0][w][k], length=cols[1][w][k],
                               max_speed_in_giver_frame=cols[2][w][k], max_speed_touching_giver=cols[3][w][k],
-                              overflow_steps=cols[4][w][k])
+                              overflow_steps=cols[4][w][k], episode_return=cols[5][w][k])
                 for w, quota in enumerate(self.quota.tolist()) for k in range(quota)]  # fmt: skip

@@ -65,19 +65,25 @@ def test_wilson_interval_known_values():
 
 def test_summary_counts_percentages_and_table():
     grasped = ek.OUTCOME_GRASPED
-    records = [episode(SUCCESS), episode(SUCCESS, overflow_steps=2), episode(ek.OUTCOME_DROP),
+    records = [episode(SUCCESS, episode_return=400.0), episode(SUCCESS, overflow_steps=2), episode(ek.OUTCOME_DROP),
                episode(ek.OUTCOME_TIMEOUT), episode(ek.OUTCOME_DROP | grasped), episode(ek.OUTCOME_TIMEOUT | grasped),
-               episode(ek.OUTCOME_TOOL_FAST | grasped)]  # fmt: skip
+               episode(ek.OUTCOME_TOOL_FAST | grasped), episode(ek.OUTCOME_TIMEOUT, episode_return=-3.0),
+               episode(ek.OUTCOME_TIMEOUT, episode_return=1.0)]  # fmt: skip
     summary = summarize(records, THRESHOLDS)
     counts = {name: row["count"] for name, row in summary["outcomes"].items()}
-    assert counts == {"success": 1, "indetermination": 1, "fail": 5, "total_success": 2}
-    assert summary["outcomes"]["fail"]["percent"] == pytest.approx(500 / 7)
-    assert summary["endings"] == {"success": 1, "indetermination": 1, "drop": 1, "timeout": 1,
+    assert counts == {"success": 1, "indetermination": 1, "fail": 7, "total_success": 2}
+    assert summary["outcomes"]["fail"]["percent"] == pytest.approx(700 / 9)
+    assert summary["endings"] == {"success": 1, "indetermination": 1, "drop": 1, "timeout": 3,
                                   "drop_after_grasp": 1, "timeout_after_grasp": 1, "tool_fast": 1}  # fmt: skip
+    # the mean over each ending's own episodes (the overflowed success is an indetermination)
+    assert summary["mean_return_by_ending"]["success"] == 400.0
+    assert summary["mean_return_by_ending"]["indetermination"] == 0.0
+    assert summary["mean_return_by_ending"]["timeout"] == pytest.approx(-2.0 / 3)
     assert summary["anomalies_of_successes"] == {"interpenetration": 0, "snatch": 0, "overflow": 1}
     assert summary["thresholds"]["snatch_speed"] == 1.0
     table = markdown_table(summary, "t")
-    assert "| total_success | 2 | 28.6 |" in table and "snatch_speed = 1.0" in table
+    assert "| total_success | 2 | 22.2 |" in table and "snatch_speed = 1.0" in table
+    assert "Mean episode return by ending: " in table and "success 400.0" in table and "timeout -0.7" in table
 
 
 def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
@@ -98,12 +104,14 @@ def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     obj_after[0] = torch.tensor(Rotation.from_quat(turned.numpy()).apply([0.1, 0.0, 0.0]))
     obj_after[1:, 0] += 1.0 * dt
     live = tracker.update(torch.zeros(n), torch.zeros(n), obj_after, palm_after,
-                          giver_force=torch.tensor([1.0, 1.0, 0.0]), overflow_count=torch.tensor([0, 0, 2]))
+                          giver_force=torch.tensor([1.0, 1.0, 0.0]), overflow_count=torch.tensor([0, 0, 2]),
+                          reward=torch.tensor([0.5, 1.0, 2.0]))
     assert live.all()
     # then worlds 0 and 2 stay still and world 1 succeeds: its (reset) state on that step is not measured
     ended = torch.tensor([0, 1, 0])
     obj_after[1] = obj[1] + 5.0
-    tracker.update(ended, ended * SUCCESS, obj_after, palm_after, torch.ones(n), torch.tensor([0, 0, 2]))
+    tracker.update(ended, ended * SUCCESS, obj_after, palm_after, torch.ones(n), torch.tensor([0, 0, 2]),
+                   reward=torch.tensor([0.25, 3.0, 0.0]))
     records = tracker.records()
     assert records[0].max_speed_in_giver_frame == pytest.approx(0.0, abs=1e-5)
     assert records[0].max_speed_touching_giver == pytest.approx(0.1, rel=1e-3)
@@ -112,6 +120,8 @@ def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     assert records[2].max_speed_touching_giver == 0.0 and records[2].outcome_bits == 0
     assert records[2].overflow_steps == 2 and classify_episode(records[2], THRESHOLDS) == "fail"
     assert records[0].length == records[2].length == 2  # still pending: the measurements so far
+    # the success step's reward is the ended episode's; the pending ones' returns are the sums so far
+    assert [r.episode_return for r in records] == [0.75, 4.0, 2.0]
 
 
 def test_speed_window_ignores_rattling_but_not_passing_through():
@@ -125,9 +135,9 @@ def test_speed_window_ignores_rattling_but_not_passing_through():
         tracker.start(torch.tensor([[0.01, 0.0, 0.0], [0.0, 0.0, 0.0]]), palm)
         for step in range(1, steps + 1):
             obj = torch.tensor([[0.01 * (-1) ** step, 0.0, 0.0], [1.0 * dt * step, 0.0, 0.0]])
-            tracker.update(torch.zeros(n), torch.zeros(n), obj, palm, torch.ones(n), torch.zeros(n))
+            tracker.update(torch.zeros(n), torch.zeros(n), obj, palm, torch.ones(n), torch.zeros(n), torch.zeros(n))
         done = torch.ones(n)
-        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, torch.zeros(n), torch.zeros(n))
+        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, torch.zeros(n), torch.zeros(n), torch.zeros(n))
         return tracker, tracker.records()
 
     tracker, (rattling, through) = run(0.1)
@@ -141,7 +151,8 @@ def test_speed_window_ignores_rattling_but_not_passing_through():
 
 
 def test_tracker_takes_the_first_quota_episodes_of_every_world():
-    # world 0 ends an episode at every step, world 1 every third step; quotas 3 and 1
+    # world 0 ends an episode at every step, world 1 every third step; quotas 3 and 1; rewards: world 0
+    # gets step + 1, world 1 ten times that
     quota = torch.tensor([3, 1])
     tracker = EpisodeTracker(quota, 0.01, THRESHOLDS)
     palm = torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]] * 2)
@@ -150,9 +161,12 @@ def test_tracker_takes_the_first_quota_episodes_of_every_world():
     for step in range(6):
         dones = torch.tensor([1, int(step % 3 == 2)])
         outcome = torch.tensor([bits[step], SUCCESS]) * dones
-        tracker.update(dones, outcome, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2))
+        reward = torch.tensor([1.0, 10.0]) * (step + 1)
+        tracker.update(dones, outcome, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2), reward)
     assert not tracker.pending.any() and tracker.count.tolist() == [3, 1]  # later episodes are not counted
     records = tracker.records()
     # only the first three of world 0 (not the later successes) and the first of world 1 count
     assert [(r.world, r.episode, r.outcome_bits, r.length) for r in records] == [
         (0, 0, ek.OUTCOME_DROP, 1), (0, 1, SUCCESS, 1), (0, 2, ek.OUTCOME_TIMEOUT, 1), (1, 0, SUCCESS, 3)]  # fmt: skip
+    # each episode sums its own steps' rewards: world 1's later ones are not added to its counted episode
+    assert [r.episode_return for r in records] == [1.0, 2.0, 3.0, 60.0]

@@ -73,6 +73,10 @@ def test_scripted_evaluation_writes_readable_results(scripted_run):
     assert list(episodes["outcome"]) == ["fail"] * 6 and list(episodes["length"]) == [40] * 6
     assert (episodes["max_speed_touching_giver"] >= 0).all()
     assert ((0 <= episodes["overflow_steps"]) & (episodes["overflow_steps"] <= 3 * 40)).all()  # physics steps
+    # the env's rewards summed: no grasp in 40 steps, so each is m·η·exp(-k d) + c·w_c in [-1, 1 + 8.75]
+    returns = np.asarray(episodes["episode_return"])
+    assert ((-40.0 <= returns) & (returns <= 40 * 9.75)).all() and (returns != 0).any()
+    assert [r["episode_return"] for r in summary["episode_records"]] == pytest.approx(returns.tolist())
     # one row per step from the reset (t = 0) to the step before each episode's end; worlds 2 and 3 stop
     # after their one episode, worlds 0 and 1 start their second at step 40
     assert list(distances["step"]) == list(range(80))
