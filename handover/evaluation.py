@@ -238,27 +238,28 @@ class EpisodeTracker:
         self._return += torch.where(pending, reward, 0.0)  # an ending step's reward is its episode's (RSL-RL)
         self.steps += pending.long()
         slot = ended[:, None] & (self._slot[None, :] == self.count[:, None])  # no host sync
-        for done, current in ((self.outcome, outcome.long()), (self.length, self.steps),
-                              (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
-                              (self.overflow, self._overflow), (self.episode_return, self._return)):  # fmt: skip
+        for done, current in ((self.outcome, outcome.long()), *self._measurements()):
             done.copy_(torch.where(slot, current[:, None], done))
         # the ended worlds start their next episode from the state these values already show
         self.count += ended.long()
-        for current in (self.steps, self._in_giver, self._touching, self._overflow, self._return):
+        for _, current in self._measurements():
             current.masked_fill_(ended, 0)
         self._history[:, self._oldest] = now
         self._history = torch.where(ended[None, None, :, None], now[:, None], self._history)
         self._oldest = (self._oldest + 1) % self.window_steps
         return live
 
+    def _measurements(self) -> tuple[tuple[torch.Tensor, torch.Tensor], ...]:
+        """(finished episodes' (N, slots), episode in progress (N,)) of each measurement, in record order."""
+        return ((self.length, self.steps), (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
+                (self.overflow, self._overflow), (self.episode_return, self._return))  # fmt: skip
+
     def records(self) -> list[EpisodeRecord]:
         """One record per evaluated episode, by world then episode; one still pending has outcome 0 (a fail)
         and the measurements so far."""
         in_progress = self.pending[:, None] & (self._slot[None, :] == self.count[:, None])
-        cols = [torch.where(in_progress, current[:, None], done).cpu().tolist() for done, current in (
-            (self.outcome, torch.zeros_like(self.steps)), (self.length, self.steps),
-            (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
-            (self.overflow, self._overflow), (self.episode_return, self._return))]  # fmt: skip
+        cols = [torch.where(in_progress, current[:, None], done).cpu().tolist()
+                for done, current in ((self.outcome, torch.zeros_like(self.steps)), *self._measurements())]
         return [EpisodeRecord(world=w, episode=k, outcome_bits=cols[0][w][k], length=cols[1][w][k],
                               max_speed_in_giver_frame=cols[2][w][k], max_speed_touching_giver=cols[3][w][k],
                               overflow_steps=cols[4][w][k], episode_return=cols[5][w][k])
