@@ -112,7 +112,7 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     bodies, views = scene.torch_views(), env.task_views()
     obj, palm = scene.object_body, scene.giver.palm_body
     quota = episode_quota(int(cfg.episodes), worlds).to(env.device)
-    tracker = EpisodeTracker(quota, env.cfg.sim.control_dt, thresholds)
+    tracker = EpisodeTracker(quota, env.cfg.sim.control_dt, thresholds, float(cfg.agent.algorithm.gamma))
     recorder = None
     if cfg.record:
         from handover.recording import BodyRecorder
@@ -143,7 +143,8 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
         for step in range(1, int(quota.max()) * env.max_episode_length + 1):
             obs, rewards, dones, _ = env.step(act(obs))
             tracker.update(dones, views["outcome"], bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm],
-                           bodies["giver_object_force"], bodies["overflow_count"], rewards)  # fmt: skip
+                           bodies["giver_object_force"], bodies["overflow_count"], rewards,
+                           views["grasped"])  # fmt: skip
             if on_dones is not None:
                 on_dones(dones)
             if not bool(tracker.pending.any()):
@@ -155,7 +156,7 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     summary["config"] = {"policy": cfg.policy, "checkpoint": cfg.checkpoint, "object": cfg.object.name,
                          "perturbation": cfg.perturbation.name, "reward": cfg.reward.distance, "seed": cfg.seed,
                          "episode_length": env.max_episode_length, "worlds": worlds,
-                         "speed_window_steps": tracker.window_steps}  # fmt: skip
+                         "speed_window_steps": tracker.window_steps, "gamma": tracker.gamma}  # fmt: skip
     summary["episode_records"] = [{**asdict(r), "outcome": classify_episode(r, thresholds)} for r in records]
     run_dir.mkdir(parents=True, exist_ok=True)
     write_new(run_dir / "eval.json", json.dumps(summary, indent=2))

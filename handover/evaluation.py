@@ -70,6 +70,12 @@ class EpisodeRecord:
     """Physics steps with overflowed contact/constraint buffers."""
     episode_return: float = 0.0
     """Sum of the env's rewards over the episode, its ending step included (the evaluated reward config)."""
+    discounted_return: float = 0.0
+    """Σₜ γᵗ rₜ over the same rewards (t = 0: the first step's): what PPO maximises from the reset state."""
+    grasp_step: int = -1
+    """Control steps taken when the grasp flag first held (-1: no grasp before the ending step)."""
+    return_after_grasp: float = 0.0
+    """Σₜ γᵗ rₖ₊ₜ over the rewards after that grasp state k: the value the reward gives the grasped state."""
 
 
 def anomalies(record: EpisodeRecord, thresholds: Thresholds) -> list[str]:
@@ -133,16 +139,22 @@ def summarize(records: list[EpisodeRecord], thresholds: Thresholds) -> dict:
         low, high = wilson_interval(count, n)
         outcomes[name] = {"count": count, "percent": 100.0 * count / n if n else 0.0,
                           "ci95_percent": [100.0 * low, 100.0 * high]}  # fmt: skip
-    reasons: dict[str, int] = {}
-    return_sums: dict[str, float] = {}
-    for record, label in zip(records, labels, strict=True):
-        key = fail_reason(record) if label == "fail" else label
-        reasons[key] = reasons.get(key, 0) + 1
-        return_sums[key] = return_sums.get(key, 0.0) + record.episode_return
+    endings = [fail_reason(r) if label == "fail" else label for r, label in zip(records, labels, strict=True)]
+    reasons = {key: endings.count(key) for key in dict.fromkeys(endings)}
+
+    def mean_by_ending(field: str, grasped_only: bool = False) -> dict[str, float]:
+        values: dict[str, list[float]] = {}
+        for r, e in zip(records, endings, strict=True):
+            if r.grasp_step >= 0 or not grasped_only:
+                values.setdefault(e, []).append(getattr(r, field))
+        return {key: sum(v) / len(v) for key, v in values.items()}
+
     anomaly_counts = {a: sum(a in anomalies(r, thresholds) for r in records if r.outcome_bits & ek.OUTCOME_SUCCESS)
                       for a in ("interpenetration", "snatch", "overflow")}  # fmt: skip
-    mean_returns = {key: return_sums[key] / count for key, count in reasons.items()}
-    return {"episodes": n, "outcomes": outcomes, "endings": reasons, "mean_return_by_ending": mean_returns,
+    return {"episodes": n, "outcomes": outcomes, "endings": reasons,
+            "mean_return_by_ending": mean_by_ending("episode_return"),
+            "mean_discounted_return_by_ending": mean_by_ending("discounted_return"),
+            "mean_return_after_grasp_by_ending": mean_by_ending("return_after_grasp", grasped_only=True),
             "anomalies_of_successes": anomaly_counts, "thresholds": asdict(thresholds)}  # fmt: skip
 
 
@@ -153,9 +165,13 @@ def markdown_table(summary: dict, title: str) -> str:
     for name, row in summary["outcomes"].items():
         low, high = row["ci95_percent"]
         lines.append(f"| {name} | {row['count']} | {row['percent']:.1f} | {low:.1f}-{high:.1f} |")
-    mean_returns = {k: f"{v:.1f}" for k, v in sorted(summary["mean_return_by_ending"].items())}
+    def means(key: str) -> str:
+        return _joined({k: f"{v:.1f}" for k, v in sorted(summary[key].items())})
+
     lines += ["", "Endings: " + _joined(dict(sorted(summary["endings"].items()))),
-              "Mean episode return by ending: " + _joined(mean_returns),
+              "Mean episode return by ending: " + means("mean_return_by_ending"),
+              "Mean discounted return by ending: " + means("mean_discounted_return_by_ending"),
+              "Mean discounted return after the grasp by ending: " + means("mean_return_after_grasp_by_ending"),
               "Anomalies among §9 successes: " + _joined(summary["anomalies_of_successes"]),
               "Thresholds: " + _joined(summary["thresholds"], " = "), ""]  # fmt: skip
     return "\n".join(lines)
@@ -183,10 +199,11 @@ class EpisodeTracker:
         quota: Episodes to evaluate in each world, int64 shape (num_envs,).
         control_dt: [s] one control step.
         thresholds: Only ``contact_force`` is used here (what counts as touching).
+        gamma: Discount factor of ``discounted_return`` and ``return_after_grasp`` (the agent's).
     """
 
-    def __init__(self, quota: torch.Tensor, control_dt: float, thresholds: Thresholds) -> None:
-        self.contact_force, self.quota = thresholds.contact_force, quota
+    def __init__(self, quota: torch.Tensor, control_dt: float, thresholds: Thresholds, gamma: float) -> None:
+        self.contact_force, self.quota, self.gamma = thresholds.contact_force, quota, gamma
         self.window_steps = max(1, round(thresholds.speed_window / control_dt))
         self.window = self.window_steps * control_dt
         n, slots, device = len(quota), int(quota.max()), quota.device
@@ -198,6 +215,9 @@ class EpisodeTracker:
         self.max_touching = torch.zeros(n, slots, device=device)
         self.overflow = torch.zeros(n, slots, dtype=torch.int64, device=device)
         self.episode_return = torch.zeros(n, slots, device=device)
+        self.discounted_return = torch.zeros(n, slots, device=device)
+        self.grasp_step = torch.zeros(n, slots, dtype=torch.int64, device=device)
+        self.return_after_grasp = torch.zeros(n, slots, device=device)
         # per world: the episode in progress
         self.count = torch.zeros(n, dtype=torch.int64, device=device)
         """Episodes of each world finished so far (the index of the one in progress)."""
@@ -205,7 +225,9 @@ class EpisodeTracker:
         """Control steps taken in each world's episode in progress."""
         self._in_giver, self._touching = torch.zeros(n, device=device), torch.zeros(n, device=device)
         self._overflow = torch.zeros(n, dtype=torch.int64, device=device)
-        self._return = torch.zeros(n, device=device)
+        self._return, self._discounted = torch.zeros(n, device=device), torch.zeros(n, device=device)
+        self._grasp_step = torch.full((n,), -1, dtype=torch.int64, device=device)
+        self._after_grasp = torch.zeros(n, device=device)
         # the last window_steps object centres (world, giver palm frame); row _oldest is window_steps old
         self._history = torch.zeros(2, self.window_steps, n, 3, device=device)
         self._oldest = 0
@@ -220,10 +242,10 @@ class EpisodeTracker:
         self._history[:] = torch.stack([object_p, _rotate_inverse(palm[:, 3:], object_p - palm[:, :3])])[:, None]
 
     def update(self, dones: torch.Tensor, outcome: torch.Tensor, object_p: torch.Tensor, palm: torch.Tensor,
-               giver_force: torch.Tensor, overflow_count: torch.Tensor,
-               reward: torch.Tensor) -> torch.Tensor:  # fmt: skip
-        """Add one control step (values after ``env.step``, ``reward`` its rewards); returns the mask of the
-        worlds measured on it."""
+               giver_force: torch.Tensor, overflow_count: torch.Tensor, reward: torch.Tensor,
+               grasped: torch.Tensor) -> torch.Tensor:  # fmt: skip
+        """Add one control step (values after ``env.step``, ``reward`` its rewards, ``grasped`` the grasp flag);
+        returns the mask of the worlds measured on it."""
         pending = self.pending
         ended = pending & (dones > 0)
         live = pending & ~ended  # the ended worlds' bodies are already reset
@@ -235,8 +257,13 @@ class EpisodeTracker:
         self._in_giver = torch.where(touching, self._in_giver.maximum(speed_in_giver), self._in_giver)
         # overflow_count is cumulative since the world's reset (and zeroed by it)
         self._overflow = torch.where(live, self._overflow.maximum(overflow_count.long()), self._overflow)
-        self._return += torch.where(pending, reward, 0.0)  # an ending step's reward is its episode's (RSL-RL)
+        reward = torch.where(pending, reward, 0.0)  # an ending step's reward is its episode's (RSL-RL)
+        self._return += reward
+        self._discounted += reward * self.gamma**self.steps
+        after_grasp = self._grasp_step >= 0
+        self._after_grasp += torch.where(after_grasp, reward * self.gamma ** (self.steps - self._grasp_step), 0.0)
         self.steps += pending.long()
+        self._grasp_step = torch.where(live & ~after_grasp & (grasped > 0), self.steps, self._grasp_step)
         slot = ended[:, None] & (self._slot[None, :] == self.count[:, None])  # no host sync
         for done, current in ((self.outcome, outcome.long()), *self._measurements()):
             done.copy_(torch.where(slot, current[:, None], done))
@@ -244,6 +271,7 @@ class EpisodeTracker:
         self.count += ended.long()
         for _, current in self._measurements():
             current.masked_fill_(ended, 0)
+        self._grasp_step.masked_fill_(ended, -1)  # no grasp yet
         self._history[:, self._oldest] = now
         self._history = torch.where(ended[None, None, :, None], now[:, None], self._history)
         self._oldest = (self._oldest + 1) % self.window_steps
@@ -252,7 +280,9 @@ class EpisodeTracker:
     def _measurements(self) -> tuple[tuple[torch.Tensor, torch.Tensor], ...]:
         """(finished episodes' (N, slots), episode in progress (N,)) of each measurement, in record order."""
         return ((self.length, self.steps), (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
-                (self.overflow, self._overflow), (self.episode_return, self._return))  # fmt: skip
+                (self.overflow, self._overflow), (self.episode_return, self._return),
+                (self.discounted_return, self._discounted), (self.grasp_step, self._grasp_step),
+                (self.return_after_grasp, self._after_grasp))  # fmt: skip
 
     def records(self) -> list[EpisodeRecord]:
         """One record per evaluated episode, by world then episode; one still pending has outcome 0 (a fail)
@@ -262,5 +292,7 @@ class EpisodeTracker:
                 for done, current in ((self.outcome, torch.zeros_like(self.steps)), *self._measurements())]
         return [EpisodeRecord(world=w, episode=k, outcome_bits=cols[0][w][k], length=cols[1][w][k],
                               max_speed_in_giver_frame=cols[2][w][k], max_speed_touching_giver=cols[3][w][k],
-                              overflow_steps=cols[4][w][k], episode_return=cols[5][w][k])
+                              overflow_steps=cols[4][w][k], episode_return=cols[5][w][k],
+                              discounted_return=cols[6][w][k], grasp_step=cols[7][w][k],
+                              return_after_grasp=cols[8][w][k])
                 for w, quota in enumerate(self.quota.tolist()) for k in range(quota)]  # fmt: skip

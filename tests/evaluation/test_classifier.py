@@ -65,10 +65,12 @@ def test_wilson_interval_known_values():
 
 def test_summary_counts_percentages_and_table():
     grasped = ek.OUTCOME_GRASPED
-    records = [episode(SUCCESS, episode_return=400.0), episode(SUCCESS, overflow_steps=2), episode(ek.OUTCOME_DROP),
-               episode(ek.OUTCOME_TIMEOUT), episode(ek.OUTCOME_DROP | grasped), episode(ek.OUTCOME_TIMEOUT | grasped),
-               episode(ek.OUTCOME_TOOL_FAST | grasped), episode(ek.OUTCOME_TIMEOUT, episode_return=-3.0),
-               episode(ek.OUTCOME_TIMEOUT, episode_return=1.0)]  # fmt: skip
+    records = [episode(SUCCESS, episode_return=400.0, discounted_return=40.0, grasp_step=30, return_after_grasp=80.0),
+               episode(SUCCESS, overflow_steps=2),
+               episode(ek.OUTCOME_DROP), episode(ek.OUTCOME_TIMEOUT), episode(ek.OUTCOME_DROP | grasped),
+               episode(ek.OUTCOME_TIMEOUT | grasped), episode(ek.OUTCOME_TOOL_FAST | grasped),
+               episode(ek.OUTCOME_TIMEOUT, episode_return=-3.0, discounted_return=-0.5),
+               episode(ek.OUTCOME_TIMEOUT, episode_return=1.0, discounted_return=2.0)]  # fmt: skip
     summary = summarize(records, THRESHOLDS)
     counts = {name: row["count"] for name, row in summary["outcomes"].items()}
     assert counts == {"success": 1, "indetermination": 1, "fail": 7, "total_success": 2}
@@ -79,11 +81,16 @@ def test_summary_counts_percentages_and_table():
     assert summary["mean_return_by_ending"]["success"] == 400.0
     assert summary["mean_return_by_ending"]["indetermination"] == 0.0
     assert summary["mean_return_by_ending"]["timeout"] == pytest.approx(-2.0 / 3)
+    assert summary["mean_discounted_return_by_ending"]["success"] == 40.0
+    assert summary["mean_discounted_return_by_ending"]["timeout"] == pytest.approx(0.5)
+    assert summary["mean_return_after_grasp_by_ending"] == {"success": 80.0}  # the one episode with a grasp
     assert summary["anomalies_of_successes"] == {"interpenetration": 0, "snatch": 0, "overflow": 1}
     assert summary["thresholds"]["snatch_speed"] == 1.0
     table = markdown_table(summary, "t")
     assert "| total_success | 2 | 22.2 |" in table and "snatch_speed = 1.0" in table
     assert "Mean episode return by ending: " in table and "success 400.0" in table and "timeout -0.7" in table
+    assert "Mean discounted return by ending: " in table and "success 40.0" in table and "timeout 0.5" in table
+    assert "Mean discounted return after the grasp by ending: success 80.0\n" in table
 
 
 def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
@@ -91,7 +98,7 @@ def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
 
     dt, n = 0.01, 3
     one_step = Thresholds(speed_window=dt)  # finite differences over one control step
-    tracker = EpisodeTracker(torch.ones(n, dtype=torch.int64), dt, one_step)
+    tracker = EpisodeTracker(torch.ones(n, dtype=torch.int64), dt, one_step, gamma=0.5)
     palm = torch.zeros(n, 7)
     palm[:, 6] = 1.0
     obj = torch.tensor([[0.1, 0.0, 0.0]] * n)
@@ -105,13 +112,13 @@ def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     obj_after[1:, 0] += 1.0 * dt
     live = tracker.update(torch.zeros(n), torch.zeros(n), obj_after, palm_after,
                           giver_force=torch.tensor([1.0, 1.0, 0.0]), overflow_count=torch.tensor([0, 0, 2]),
-                          reward=torch.tensor([0.5, 1.0, 2.0]))
+                          reward=torch.tensor([0.5, 1.0, 2.0]), grasped=torch.zeros(n))
     assert live.all()
     # then worlds 0 and 2 stay still and world 1 succeeds: its (reset) state on that step is not measured
     ended = torch.tensor([0, 1, 0])
     obj_after[1] = obj[1] + 5.0
     tracker.update(ended, ended * SUCCESS, obj_after, palm_after, torch.ones(n), torch.tensor([0, 0, 2]),
-                   reward=torch.tensor([0.25, 3.0, 0.0]))
+                   reward=torch.tensor([0.25, 3.0, 0.0]), grasped=torch.zeros(n))
     records = tracker.records()
     assert records[0].max_speed_in_giver_frame == pytest.approx(0.0, abs=1e-5)
     assert records[0].max_speed_touching_giver == pytest.approx(0.1, rel=1e-3)
@@ -122,6 +129,8 @@ def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     assert records[0].length == records[2].length == 2  # still pending: the measurements so far
     # the success step's reward is the ended episode's; the pending ones' returns are the sums so far
     assert [r.episode_return for r in records] == [0.75, 4.0, 2.0]
+    # discounted from each episode's first step: r0 + 0.5 r1
+    assert [r.discounted_return for r in records] == [0.625, 2.5, 2.0]
 
 
 def test_speed_window_ignores_rattling_but_not_passing_through():
@@ -131,13 +140,15 @@ def test_speed_window_ignores_rattling_but_not_passing_through():
     palm = torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]] * n)
 
     def run(window: float) -> tuple[EpisodeTracker, list[EpisodeRecord]]:
-        tracker = EpisodeTracker(torch.ones(n, dtype=torch.int64), dt, Thresholds(speed_window=window))
+        tracker = EpisodeTracker(torch.ones(n, dtype=torch.int64), dt, Thresholds(speed_window=window), 0.99)
         tracker.start(torch.tensor([[0.01, 0.0, 0.0], [0.0, 0.0, 0.0]]), palm)
         for step in range(1, steps + 1):
             obj = torch.tensor([[0.01 * (-1) ** step, 0.0, 0.0], [1.0 * dt * step, 0.0, 0.0]])
-            tracker.update(torch.zeros(n), torch.zeros(n), obj, palm, torch.ones(n), torch.zeros(n), torch.zeros(n))
+            zeros = torch.zeros(n)
+            tracker.update(zeros, zeros, obj, palm, torch.ones(n), zeros, zeros, zeros)
         done = torch.ones(n)
-        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, torch.zeros(n), torch.zeros(n), torch.zeros(n))
+        zeros = torch.zeros(n)
+        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, zeros, zeros, zeros, zeros)
         return tracker, tracker.records()
 
     tracker, (rattling, through) = run(0.1)
@@ -154,7 +165,7 @@ def test_tracker_takes_the_first_quota_episodes_of_every_world():
     # world 0 ends an episode at every step, world 1 every third step; quotas 3 and 1; rewards: world 0
     # gets step + 1, world 1 ten times that
     quota = torch.tensor([3, 1])
-    tracker = EpisodeTracker(quota, 0.01, THRESHOLDS)
+    tracker = EpisodeTracker(quota, 0.01, THRESHOLDS, gamma=0.5)
     palm = torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]] * 2)
     tracker.start(torch.zeros(2, 3), palm)
     bits = [ek.OUTCOME_DROP, SUCCESS, ek.OUTCOME_TIMEOUT, SUCCESS, SUCCESS, SUCCESS]
@@ -162,7 +173,7 @@ def test_tracker_takes_the_first_quota_episodes_of_every_world():
         dones = torch.tensor([1, int(step % 3 == 2)])
         outcome = torch.tensor([bits[step], SUCCESS]) * dones
         reward = torch.tensor([1.0, 10.0]) * (step + 1)
-        tracker.update(dones, outcome, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2), reward)
+        tracker.update(dones, outcome, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2), reward, torch.zeros(2))
     assert not tracker.pending.any() and tracker.count.tolist() == [3, 1]  # later episodes are not counted
     records = tracker.records()
     # only the first three of world 0 (not the later successes) and the first of world 1 count
@@ -170,3 +181,28 @@ def test_tracker_takes_the_first_quota_episodes_of_every_world():
         (0, 0, ek.OUTCOME_DROP, 1), (0, 1, SUCCESS, 1), (0, 2, ek.OUTCOME_TIMEOUT, 1), (1, 0, SUCCESS, 3)]  # fmt: skip
     # each episode sums its own steps' rewards: world 1's later ones are not added to its counted episode
     assert [r.episode_return for r in records] == [1.0, 2.0, 3.0, 60.0]
+    # the discount restarts with each episode: world 1's 10 + 0.5 * 20 + 0.25 * 30
+    assert [r.discounted_return for r in records] == [1.0, 2.0, 3.0, 27.5]
+
+
+def test_tracker_discounts_the_rewards_after_the_first_grasp():
+    # world 0: grasped from step 3 on, ends at step 5, then a second episode without a grasp; world 1:
+    # the flag rises only on its ending step, whose state is already the reset's (no grasp counted)
+    quota = torch.tensor([2, 1])
+    tracker = EpisodeTracker(quota, 0.01, THRESHOLDS, gamma=0.5)
+    palm = torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]] * 2)
+    tracker.start(torch.zeros(2, 3), palm)
+    grasped = [[0, 0], [0, 0], [1, 0], [1, 0], [0, 1], [0, 0], [0, 0]]
+    dones = [[0, 0], [0, 0], [0, 0], [0, 0], [1, 1], [0, 0], [1, 0]]
+    for step in range(7):
+        done = torch.tensor(dones[step])
+        tracker.update(done, done * ek.OUTCOME_TIMEOUT, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2),
+                       torch.full((2,), step + 1.0), torch.tensor(grasped[step]))  # fmt: skip
+    first, second, other = tracker.records()
+    assert first.grasp_step == 3 and first.return_after_grasp == 4.0 + 0.5 * 5.0
+    assert first.discounted_return == pytest.approx(1 + 0.5 * 2 + 0.25 * 3 + 0.125 * 4 + 0.0625 * 5)
+    assert second.grasp_step == -1 and second.return_after_grasp == 0.0 and second.discounted_return == 6.0 + 3.5
+    assert other.grasp_step == -1 and other.return_after_grasp == 0.0
+    summary = summarize([first, second, other], THRESHOLDS)
+    # only the grasped episode enters the mean after the grasp (all three end by time-out)
+    assert summary["mean_return_after_grasp_by_ending"] == {"timeout": 6.5}

@@ -77,6 +77,12 @@ def test_scripted_evaluation_writes_readable_results(scripted_run):
     returns = np.asarray(episodes["episode_return"])
     assert ((-40.0 <= returns) & (returns <= 40 * 9.75)).all() and (returns != 0).any()
     assert [r["episode_return"] for r in summary["episode_records"]] == pytest.approx(returns.tolist())
+    # discounted by the agent's gamma: within the same per-step bounds weighted by sum(gamma^t), t < 40
+    assert summary["config"]["gamma"] == pytest.approx(0.99)
+    weight = (1 - 0.99**40) / (1 - 0.99)
+    discounted = np.asarray(episodes["discounted_return"])
+    assert ((-weight <= discounted) & (discounted <= 9.75 * weight)).all() and (discounted != returns).all()
+    assert (np.asarray(episodes["grasp_step"]) == -1).all() and summary["mean_return_after_grasp_by_ending"] == {}
     # one row per step from the reset (t = 0) to the step before each episode's end; worlds 2 and 3 stop
     # after their one episode, worlds 0 and 1 start their second at step 40
     assert list(distances["step"]) == list(range(80))
