@@ -107,6 +107,7 @@ def fail_reason(record: EpisodeRecord) -> str:
     bits = record.outcome_bits
     for name, bit in (("drop", ek.OUTCOME_DROP), ("tool_low", ek.OUTCOME_TOOL_LOW),
                       ("tool_fast", ek.OUTCOME_TOOL_FAST), ("receiver_ground", ek.OUTCOME_RECEIVER_GROUND),
+                      ("object_lost", ek.OUTCOME_OBJECT_LOST),
                       ("nonfinite", ek.OUTCOME_NONFINITE), ("timeout", ek.OUTCOME_TIMEOUT)):  # fmt: skip
         if bits & bit:
             grasped = name in ("drop", "timeout") and bits & ek.OUTCOME_GRASPED

@@ -159,7 +159,8 @@ def run_scripted(env, controller: ScriptedReceiver | None = None, on_step=None) 
         "grasp": grasped,
         "drop": (first & ek.OUTCOME_DROP) != 0,
         "timeout": (first & ek.OUTCOME_TIMEOUT) != 0,
-        "other_fail": (first & (ek.OUTCOME_TOOL_LOW | ek.OUTCOME_TOOL_FAST | ek.OUTCOME_RECEIVER_GROUND)) != 0,
+        "other_fail": (first & (ek.OUTCOME_TOOL_LOW | ek.OUTCOME_TOOL_FAST | ek.OUTCOME_RECEIVER_GROUND
+                                | ek.OUTCOME_OBJECT_LOST)) != 0,
         "nonfinite": (first & ek.OUTCOME_NONFINITE) != 0,
     }
     return {name: float(flag.float().mean()) for name, flag in rates.items()}

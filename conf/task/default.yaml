@@ -25,6 +25,8 @@ hand_frame_offset: [0.031, 0.0, -0.0356]  # [m] back frame -> hand frame, in the
 drop_height: 0.25            # [m] object centre below this: fail
 tool_min_height: 0.1         # [m] receiver tool below this: fail
 tool_max_speed: 10.0         # [m/s] receiver tool faster than this: fail
+object_max_distance: 1.0     # [m] grasp frame farther than this from the target: fail, object lost
+                             # (beyond TASK.md; knocked objects were flung tens of metres, docs/task.md)
 success_distance: 0.05       # [m] grasp frame to target
 giver_release_force: 0.0     # [N] success needs the giver-object contact force <= this
 giver_release_speed: 2.0     # [rad/s] giver hand targets open at most this fast after the grasp (.inf: at once,

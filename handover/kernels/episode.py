@@ -21,9 +21,11 @@ OUTCOME_TIMEOUT = wp.constant(32)
 OUTCOME_NONFINITE = wp.constant(64)
 OUTCOME_GRASPED = wp.constant(128)
 """Not an ending: the (sticky) grasp holds at this step."""
-TERMINAL = wp.constant(1 + 2 + 4 + 8 + 16 + 64)
+OUTCOME_OBJECT_LOST = wp.constant(256)
+"""Beyond TASK.md §9: the grasp frame left the workspace (``task.object_max_distance`` from the target)."""
+TERMINAL = wp.constant(1 + 2 + 4 + 8 + 16 + 64 + 256)
 """Outcome bits that end an episode as a terminal state (not a time-out)."""
-ENDING = wp.constant(1 + 2 + 4 + 8 + 16 + 32 + 64)
+ENDING = wp.constant(1 + 2 + 4 + 8 + 16 + 32 + 64 + 256)
 
 EPISODE_LOG_KEYS = (
     "/episode/success",
@@ -33,6 +35,7 @@ EPISODE_LOG_KEYS = (
     "/episode/fail_tool_low",
     "/episode/fail_tool_fast",
     "/episode/fail_receiver_ground",
+    "/episode/fail_object_lost",
     "/episode/nonfinite_resets",
     "/episode/length",
     "/episode/time_to_grasp",
@@ -56,7 +59,7 @@ episode's physics steps that dropped contacts/constraints and that stopped uncon
 limit; ``drop_after_grasp`` is the share of episodes dropped once the grasp held (the rest of ``drop`` fell
 before any grasp, out of the giver's hand). Non-finite episodes count only in ``nonfinite_resets``."""
 
-LOG_FLAGS = wp.constant(0)  # success, grasp, drop, timeout, three fails, nonfinite: slots 0-7
+LOG_FLAGS = wp.constant(0)  # success, grasp, drop, timeout, four fails, nonfinite: slots 0-8
 LOG_LENGTH = wp.constant(EPISODE_LOG_KEYS.index("/episode/length"))
 LOG_TIME_TO_GRASP = wp.constant(EPISODE_LOG_KEYS.index("/episode/time_to_grasp"))
 LOG_DISTANCES = wp.constant(EPISODE_LOG_KEYS.index("/episode/final_distance"))
@@ -125,6 +128,10 @@ def update_episode_end(
         out = out | OUTCOME_TOOL_FAST
     if receiver_ground_force[w] > 0.0:
         out = out | OUTCOME_RECEIVER_GROUND
+    # A knocked-away object cannot be handed over any more, and left running (the 0.25 g object can be
+    # flung tens of metres) its position would swamp the observation normaliser's statistics.
+    if target_distance[w][1] > params.object_max_distance:
+        out = out | OUTCOME_OBJECT_LOST
     if episode_length[w] >= wp.int64(params.max_episode_length):
         out = out | OUTCOME_TIMEOUT
     outcome[w] = out
@@ -178,7 +185,7 @@ def record_episode_end(
     reset_mask[w] = done
     if not done:
         return
-    log_value(log_sum, log_count, LOG_FLAGS + 7, wp.where(finite, 0.0, 1.0))
+    log_value(log_sum, log_count, LOG_FLAGS + 8, wp.where(finite, 0.0, 1.0))
     if finite:
         log_value(log_sum, log_count, LOG_FLAGS + 0, wp.where((out & OUTCOME_SUCCESS) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 1, wp.where(grasped[w], 1.0, 0.0))
@@ -189,6 +196,7 @@ def record_episode_end(
         log_value(log_sum, log_count, LOG_FLAGS + 4, wp.where((out & OUTCOME_TOOL_LOW) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 5, wp.where((out & OUTCOME_TOOL_FAST) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 6, wp.where((out & OUTCOME_RECEIVER_GROUND) != 0, 1.0, 0.0))
+        log_value(log_sum, log_count, LOG_FLAGS + 7, wp.where((out & OUTCOME_OBJECT_LOST) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_LENGTH, float(episode_length[w]) * params.control_dt)
         if grasp_step[w] >= 0:
             log_value(log_sum, log_count, LOG_TIME_TO_GRASP, float(grasp_step[w]) * params.control_dt)

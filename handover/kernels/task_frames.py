@@ -36,6 +36,8 @@ class TaskParams:
     drop_height: wp.float32
     tool_min_height: wp.float32
     tool_max_speed: wp.float32
+    object_max_distance: wp.float32
+    """[m] grasp frame to target beyond which the object is lost."""
     success_distance: wp.float32
     giver_release_force: wp.float32
     giver_release_speed: wp.float32

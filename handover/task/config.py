@@ -52,6 +52,8 @@ class TaskConfig:
     drop_height: float = 0.25
     tool_min_height: float = 0.1
     tool_max_speed: float = 10.0
+    object_max_distance: float = 1.0
+    """[m] the grasp frame farther than this from the target ends the episode: object lost (beyond §9)."""
     success_distance: float = 0.05
     giver_release_force: float = 0.0
     giver_release_speed: float = 2.0
@@ -87,6 +89,9 @@ class TaskConfig:
         if not self.giver_release_speed > 0:  # also rejects NaN
             raise ValueError(f"task.giver_release_speed must be > 0 [rad/s] (inf: at once), "
                              f"got {self.giver_release_speed!r}")
+        if not self.object_max_distance > 0:  # also rejects NaN
+            raise ValueError(f"task.object_max_distance must be > 0 [m] (inf: never lost), "
+                             f"got {self.object_max_distance!r}")
         if not math.isclose(math.hypot(*self.grasp_frame_quat), 1.0, abs_tol=1e-4):
             raise ValueError(f"task.grasp_frame_quat must be a unit quaternion, got {self.grasp_frame_quat}")
 

@@ -156,6 +156,7 @@ class HandoverEnv(VecEnv):
         p.translation_step, p.rotation_step = t.tool_translation_step, t.tool_rotation_step
         p.obs_rounding, p.max_episode_length = t.synergy_obs_rounding, t.episode_length
         p.drop_height, p.tool_min_height, p.tool_max_speed = t.drop_height, t.tool_min_height, t.tool_max_speed
+        p.object_max_distance = t.object_max_distance
         p.success_distance, p.giver_release_force = t.success_distance, t.giver_release_force
         p.giver_release_speed = t.giver_release_speed
         p.success_counts_as_timeout = int(t.success_counts_as_timeout)

@@ -22,9 +22,12 @@ ITERATIONS_BEFORE_KILL = 5
 # added, i.e. once the previous iteration is flushed to the file.
 WRITER_SCRIPT = textwrap.dedent(
     """
-    import sys, time
+    import signal, sys, time
     from handover.logging import McapMetricsWriter, install_sigterm_handler
 
+    # Ctrl-C as in a terminal, also when pytest itself runs as a background job (which inherits SIGINT
+    # ignored, and Python then installs no KeyboardInterrupt handler)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     install_sigterm_handler()
     writer = McapMetricsWriter(sys.argv[1], env_steps_per_iteration=8, run_config="seed: 0")
     try:

@@ -29,6 +29,7 @@ def test_defaults_mirror_the_yaml():
         (lambda c: c["task"].update(grasp_frame_quat=[1.0, 1.0, 0.0, 0.0]), "unit quaternion"),
         (lambda c: c["task"].update(log_interval=0), "log_interval must be null or a positive integer"),
         (lambda c: c["task"].update(giver_release_speed=0.0), r"giver_release_speed must be > 0 \[rad/s\]"),
+        (lambda c: c["task"].update(object_max_distance=float("nan")), r"object_max_distance must be > 0 \[m\].*nan"),
         (lambda c: c["perturbation"].update(name="shaking"), "allowed: none, moving_giver"),
         (lambda c: c.pop("reward"), r"lacks the groups \['reward'\]"),
     ],

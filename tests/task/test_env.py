@@ -186,6 +186,24 @@ def test_nonfinite_world_is_reset_and_counted(env):
     assert not dones.any() and torch.isfinite(sim["body_q"]).all() and torch.isfinite(obs["policy"]).all()
 
 
+def test_object_knocked_out_of_the_workspace_ends_the_episode(env):
+    """A grasp frame beyond task.object_max_distance from the target is a fail of its own, and the world's next
+    observations are its reset's (the far position never reaches the policy)."""
+    import handover.kernels.episode as ek
+
+    obs = env.reset()
+    sim, views = env.scene.torch_views(), env.task_views()
+    env.step(_zeros(env))
+    far = env.cfg.task.object_max_distance + 0.5
+    sim["joint_q"][1, env.scene.object_coords[2]] += far  # straight up: above drop_height, not dropped
+    obs, rewards, dones, extras = env.step(_zeros(env))
+    assert dones.tolist() == [0, 1, 0, 0] and not extras["time_outs"].any()
+    assert extras["log"]["/episode/fail_object_lost"] == 1.0 and extras["log"]["/episode/drop"] == 0.0
+    assert views["outcome"][1] & ek.OUTCOME_OBJECT_LOST and not views["outcome"][[0, 2, 3]].any()
+    # observations in the receiver base frame: the reset put the object back within reach
+    assert (obs["policy"][:, 7:10].norm(dim=1) < 1.5).all() and torch.isfinite(rewards).all()
+
+
 def _giver_open_q(env) -> torch.Tensor:
     return wp.to_torch(env._giver_open_q)
 
