@@ -166,6 +166,7 @@ def markdown_table(summary: dict, title: str) -> str:
     for name, row in summary["outcomes"].items():
         low, high = row["ci95_percent"]
         lines.append(f"| {name} | {row['count']} | {row['percent']:.1f} | {low:.1f}-{high:.1f} |")
+
     def means(key: str) -> str:
         return _joined({k: f"{v:.1f}" for k, v in sorted(summary[key].items())})
 
