@@ -142,12 +142,11 @@ def test_speed_window_ignores_rattling_but_not_passing_through():
     def run(window: float) -> tuple[EpisodeTracker, list[EpisodeRecord]]:
         tracker = EpisodeTracker(torch.ones(n, dtype=torch.int64), dt, Thresholds(speed_window=window), 0.99)
         tracker.start(torch.tensor([[0.01, 0.0, 0.0], [0.0, 0.0, 0.0]]), palm)
+        zeros = torch.zeros(n)
         for step in range(1, steps + 1):
             obj = torch.tensor([[0.01 * (-1) ** step, 0.0, 0.0], [1.0 * dt * step, 0.0, 0.0]])
-            zeros = torch.zeros(n)
             tracker.update(zeros, zeros, obj, palm, torch.ones(n), zeros, zeros, zeros)
         done = torch.ones(n)
-        zeros = torch.zeros(n)
         tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, zeros, zeros, zeros, zeros)
         return tracker, tracker.records()
 

@@ -191,7 +191,7 @@ def test_object_knocked_out_of_the_workspace_ends_the_episode(env):
     observations are its reset's (the far position never reaches the policy)."""
     import handover.kernels.episode as ek
 
-    obs = env.reset()
+    env.reset()
     sim, views = env.scene.torch_views(), env.task_views()
     env.step(_zeros(env))
     far = env.cfg.task.object_max_distance + 0.5
