@@ -144,7 +144,7 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
             obs, rewards, dones, _ = env.step(act(obs))
             tracker.update(dones, views["outcome"], bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm],
                            bodies["giver_object_force"], bodies["overflow_count"], rewards,
-                           views["grasped"])  # fmt: skip
+                           views["grasp_step"])  # fmt: skip
             if on_dones is not None:
                 on_dones(dones)
             if not bool(tracker.pending.any()):

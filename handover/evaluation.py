@@ -245,9 +245,9 @@ class EpisodeTracker:
 
     def update(self, dones: torch.Tensor, outcome: torch.Tensor, object_p: torch.Tensor, palm: torch.Tensor,
                giver_force: torch.Tensor, overflow_count: torch.Tensor, reward: torch.Tensor,
-               grasped: torch.Tensor) -> torch.Tensor:  # fmt: skip
-        """Add one control step (values after ``env.step``, ``reward`` its rewards, ``grasped`` the grasp flag);
-        returns the mask of the worlds measured on it."""
+               grasp_step: torch.Tensor) -> torch.Tensor:  # fmt: skip
+        """Add one control step (values after ``env.step``, ``reward`` its rewards, ``grasp_step`` the env's
+        step of the episode's first grasp, -1 before it); returns the mask of the worlds measured on it."""
         pending = self.pending
         ended = pending & (dones > 0)
         live = pending & ~ended  # the ended worlds' bodies are already reset
@@ -262,10 +262,10 @@ class EpisodeTracker:
         reward = torch.where(pending, reward, 0.0)  # an ending step's reward is its episode's (RSL-RL)
         self._return += reward
         self._discounted += reward * self.gamma**self.steps
-        after_grasp = self._grasp_step >= 0
-        self._after_grasp += torch.where(after_grasp, reward * self.gamma ** (self.steps - self._grasp_step), 0.0)
+        discount_from_grasp = self.gamma ** (self.steps - self._grasp_step)
+        self._after_grasp += torch.where(self._grasp_step >= 0, reward * discount_from_grasp, 0.0)
         self.steps += pending.long()
-        self._grasp_step = torch.where(live & ~after_grasp & (grasped > 0), self.steps, self._grasp_step)
+        self._grasp_step = torch.where(live, grasp_step.long(), self._grasp_step)
         slot = ended[:, None] & (self._slot[None, :] == self.count[:, None])  # no host sync
         for done, current in ((self.outcome, outcome.long()), *self._measurements()):
             done.copy_(torch.where(slot, current[:, None], done))

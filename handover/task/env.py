@@ -409,5 +409,6 @@ class HandoverEnv(VecEnv):
                   "hand_distance": f.hand_distance, "target_distance": f.target_distance, "grasped": rs.grasped,
                   "phase": rs.phase, "outcome": self._outcome, "giver_target": self._giver.target,
                   "bank_index": self._episode.bank_index, "episode_count": self._episode.count,
+                  "grasp_step": self._episode.grasp_step,
                   "contact": self._contact}  # fmt: skip
         return {name: wp.to_torch(a) for name, a in arrays.items()}

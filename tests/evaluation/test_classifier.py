@@ -16,6 +16,7 @@ from handover.kernels import episode as ek
 
 THRESHOLDS = Thresholds(interpenetration_speed=0.5, snatch_speed=1.0)
 SUCCESS = ek.OUTCOME_SUCCESS | ek.OUTCOME_GRASPED
+NO_GRASP = torch.tensor([-1])  # the env's grasp step before any grasp
 
 
 def episode(bits: int, **measured) -> EpisodeRecord:
@@ -112,13 +113,13 @@ def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     obj_after[1:, 0] += 1.0 * dt
     live = tracker.update(torch.zeros(n), torch.zeros(n), obj_after, palm_after,
                           giver_force=torch.tensor([1.0, 1.0, 0.0]), overflow_count=torch.tensor([0, 0, 2]),
-                          reward=torch.tensor([0.5, 1.0, 2.0]), grasped=torch.zeros(n))
+                          reward=torch.tensor([0.5, 1.0, 2.0]), grasp_step=NO_GRASP.expand(n))
     assert live.all()
     # then worlds 0 and 2 stay still and world 1 succeeds: its (reset) state on that step is not measured
     ended = torch.tensor([0, 1, 0])
     obj_after[1] = obj[1] + 5.0
     tracker.update(ended, ended * SUCCESS, obj_after, palm_after, torch.ones(n), torch.tensor([0, 0, 2]),
-                   reward=torch.tensor([0.25, 3.0, 0.0]), grasped=torch.zeros(n))
+                   reward=torch.tensor([0.25, 3.0, 0.0]), grasp_step=NO_GRASP.expand(n))
     records = tracker.records()
     assert records[0].max_speed_in_giver_frame == pytest.approx(0.0, abs=1e-5)
     assert records[0].max_speed_touching_giver == pytest.approx(0.1, rel=1e-3)
@@ -145,9 +146,9 @@ def test_speed_window_ignores_rattling_but_not_passing_through():
         zeros = torch.zeros(n)
         for step in range(1, steps + 1):
             obj = torch.tensor([[0.01 * (-1) ** step, 0.0, 0.0], [1.0 * dt * step, 0.0, 0.0]])
-            tracker.update(zeros, zeros, obj, palm, torch.ones(n), zeros, zeros, zeros)
+            tracker.update(zeros, zeros, obj, palm, torch.ones(n), zeros, zeros, NO_GRASP.expand(n))
         done = torch.ones(n)
-        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, zeros, zeros, zeros, zeros)
+        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, zeros, zeros, zeros, NO_GRASP.expand(n))
         return tracker, tracker.records()
 
     tracker, (rattling, through) = run(0.1)
@@ -172,7 +173,8 @@ def test_tracker_takes_the_first_quota_episodes_of_every_world():
         dones = torch.tensor([1, int(step % 3 == 2)])
         outcome = torch.tensor([bits[step], SUCCESS]) * dones
         reward = torch.tensor([1.0, 10.0]) * (step + 1)
-        tracker.update(dones, outcome, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2), reward, torch.zeros(2))
+        zeros = torch.zeros(2)
+        tracker.update(dones, outcome, torch.zeros(2, 3), palm, zeros, zeros, reward, NO_GRASP.expand(2))
     assert not tracker.pending.any() and tracker.count.tolist() == [3, 1]  # later episodes are not counted
     records = tracker.records()
     # only the first three of world 0 (not the later successes) and the first of world 1 count
@@ -185,18 +187,19 @@ def test_tracker_takes_the_first_quota_episodes_of_every_world():
 
 
 def test_tracker_discounts_the_rewards_after_the_first_grasp():
-    # world 0: grasped from step 3 on, ends at step 5, then a second episode without a grasp; world 1:
-    # the flag rises only on its ending step, whose state is already the reset's (no grasp counted)
+    # the env's grasp step: world 0 grasps at step 3 and ends at step 5 (the reset makes it -1), then a
+    # second episode without a grasp; world 1 shows a grasp step only on its ending step, where the
+    # value is the reset world's, not the ended episode's (not counted)
     quota = torch.tensor([2, 1])
     tracker = EpisodeTracker(quota, 0.01, THRESHOLDS, gamma=0.5)
     palm = torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]] * 2)
     tracker.start(torch.zeros(2, 3), palm)
-    grasped = [[0, 0], [0, 0], [1, 0], [1, 0], [0, 1], [0, 0], [0, 0]]
+    grasp_step = [[-1, -1], [-1, -1], [3, -1], [3, -1], [-1, 5], [-1, -1], [-1, -1]]
     dones = [[0, 0], [0, 0], [0, 0], [0, 0], [1, 1], [0, 0], [1, 0]]
     for step in range(7):
         done = torch.tensor(dones[step])
         tracker.update(done, done * ek.OUTCOME_TIMEOUT, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2),
-                       torch.full((2,), step + 1.0), torch.tensor(grasped[step]))  # fmt: skip
+                       torch.full((2,), step + 1.0), torch.tensor(grasp_step[step]))  # fmt: skip
     first, second, other = tracker.records()
     assert first.grasp_step == 3 and first.return_after_grasp == 4.0 + 0.5 * 5.0
     assert first.discounted_return == pytest.approx(1 + 0.5 * 2 + 0.25 * 3 + 0.125 * 4 + 0.0625 * 5)
