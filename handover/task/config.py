@@ -20,11 +20,11 @@ from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict
 PERTURBATIONS = ("none", "moving_giver")
 
 
-def _require_positive(name: str, value: Any, unit: str) -> None:
+def _require_positive(name: str, value: Any, unit: str, infinite: str) -> None:
     """A number > 0 (inf allowed; NaN, strings such as the YAML-only spelling '.inf' on the command line, refused)."""
     if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
-        raise ValueError(f"task.{name} must be a number > 0 {unit}, got {value!r} (on the command line: inf, "
-                         f"not .inf)")
+        raise ValueError(f"task.{name} must be a number > 0 [{unit}] (inf: {infinite}), got {value!r} "
+                         f"(on the command line: inf, not .inf)")
 CURRICULA = ("none", "giver_box")
 
 
@@ -93,8 +93,8 @@ class TaskConfig:
                 raise ValueError(f"task.{name} must be a positive integer, got {getattr(self, name)!r}")
         if self.log_interval is not None and (not isinstance(self.log_interval, int) or self.log_interval < 1):
             raise ValueError(f"task.log_interval must be null or a positive integer, got {self.log_interval!r}")
-        _require_positive("giver_release_speed", self.giver_release_speed, "[rad/s] (inf: at once)")
-        _require_positive("object_max_distance", self.object_max_distance, "[m] (inf: never lost)")
+        _require_positive("giver_release_speed", self.giver_release_speed, "rad/s", "at once")
+        _require_positive("object_max_distance", self.object_max_distance, "m", "never lost")
         if not math.isclose(math.hypot(*self.grasp_frame_quat), 1.0, abs_tol=1e-4):
             raise ValueError(f"task.grasp_frame_quat must be a unit quaternion, got {self.grasp_frame_quat}")
 
