@@ -18,6 +18,7 @@ from handover.kernels import RewardConfig
 from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict
 
 PERTURBATIONS = ("none", "moving_giver")
+CURRICULA = ("none", "giver_box")
 
 
 def _require_positive(name: str, value: Any, unit: str, infinite: str) -> None:
@@ -25,7 +26,6 @@ def _require_positive(name: str, value: Any, unit: str, infinite: str) -> None:
     if isinstance(value, bool) or not isinstance(value, int | float) or not value > 0:
         raise ValueError(f"task.{name} must be a number > 0 [{unit}] (inf: {infinite}), got {value!r} "
                          f"(on the command line: inf, not .inf)")
-CURRICULA = ("none", "giver_box")
 
 
 @dataclass(kw_only=True)
