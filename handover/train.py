@@ -78,7 +78,9 @@ def train(cfg: DictConfig) -> None:
         runner.add_git_repo_to_log(str(REPO_DIR))
         if checkpoint is not None:
             runner.load(str(checkpoint))
-            log.info("resumed from %s (iteration %d)", checkpoint, runner.current_learning_iteration)
+            saved_at = runner.current_learning_iteration  # None: saved before any iteration (handover.imitate)
+            at = "no iteration yet" if saved_at is None else f"iteration {saved_at}"
+            log.info("resumed from %s (%s)", checkpoint, at)
 
         done = 0 if runner.current_learning_iteration is None else runner.current_learning_iteration + 1
         if done >= cfg.max_iterations:

@@ -1,0 +1,191 @@
+"""Warm-start the receiver from the scripted one: ``python -m handover.imitate [rounds=4] [steps_per_round=550]``.
+
+DAgger (Ross, Gordon and Bagnell, 2011) with the scripted receiver (:mod:`handover.scripted`) as the
+expert. Every round resets all worlds and runs ``steps_per_round`` policy steps. In round 0 the expert
+acts; in every later round the actor fitted so far acts, sampling its Gaussian (std
+``agent.actor.distribution_cfg.init_std``, the noise PPO starts with), while the expert runs alongside
+on the same observations and labels every state the actor reaches with its own action (its phases
+follow what it observes, not what it did). After each round:
+
+- the actor's and critic's observation normalisers take in the round's observations;
+- the actor's mean is fitted to every label so far (mean squared error);
+- the critic is fitted to the discounted returns (``agent.algorithm.gamma``) of the finished episodes of
+  every round so far; an episode still running at the round's end has no return and is left out, and a
+  time-out counts as an end (PPO bootstraps it; close enough for a start).
+
+The run dir (Hydra's) gets ``imitation.pt``, an RSL-RL checkpoint from before any PPO iteration, and
+``imitation.json`` (per round: who acted, samples, the rates of the episodes that ended in it, the fit
+losses). ``python -m handover.evaluate checkpoint=<imitation.pt>`` evaluates the actor's mean;
+``python -m handover.train resume=<imitation.pt>`` starts PPO from it at iteration 0 with a fresh
+optimiser. Train and evaluate with the ``task`` and ``agent`` groups used here (observation groups,
+network sizes). Nothing existing is overwritten.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+import hydra
+import torch
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig
+from tensordict import TensorDict
+
+log = logging.getLogger(__name__)
+
+IMITATION_FILES = ("imitation.pt", "imitation.json")
+
+
+def discounted_returns(rewards: torch.Tensor, dones: torch.Tensor, gamma: float) -> tuple[torch.Tensor, torch.Tensor]:
+    """Per step, the discounted return to the end of its episode, and whether that end lies in the rollout.
+
+    Args:
+        rewards: (T, N) rewards of steps 0..T-1 of N worlds.
+        dones: (T, N) nonzero where a step ended its world's episode (the next step starts a new one).
+        gamma: The discount factor.
+
+    Returns:
+        ``returns`` (T, N), ``r_t + gamma r_{t+1} + ...`` up to and including the episode's last step, and
+        ``finished`` (T, N) bool: the episode of step t ended within the T steps (elsewhere ``returns`` is
+        the truncated sum).
+    """
+    returns = torch.zeros_like(rewards)
+    finished = torch.zeros_like(dones, dtype=torch.bool)
+    ahead = torch.zeros_like(rewards[0])
+    ends_ahead = torch.zeros_like(finished[0])
+    for t in range(rewards.shape[0] - 1, -1, -1):
+        done = dones[t] != 0
+        ahead = rewards[t] + gamma * torch.where(done, 0.0, ahead)
+        ends_ahead = done | ends_ahead
+        returns[t], finished[t] = ahead, ends_ahead
+    return returns, finished
+
+
+@dataclass
+class Rollout:
+    """One round's data, flattened over (step, world)."""
+
+    obs: TensorDict
+    """Observation groups before each step."""
+    labels: torch.Tensor
+    """The expert's action in each observed state."""
+    returns: torch.Tensor
+    finished: torch.Tensor
+    """Whether the sample's episode ended in the rollout (only those have a return)."""
+    rates: dict[str, float]
+    """Shares of the episodes that ended in the rollout, by ending."""
+
+
+def collect(env, expert, actor, steps: int, gamma: float) -> Rollout:
+    """Reset every world and run ``steps`` policy steps: ``actor`` (sampling) acts, or the expert if None."""
+    from handover.kernels import episode as ek
+
+    outcome = env.task_views()["outcome"]
+    obs = env.reset()
+    expert.restart(torch.ones(env.num_envs, dtype=torch.long, device=env.device))
+    observed, labels, rewards, dones, ended = [], [], [], [], []
+    with torch.no_grad():  # not inference_mode: the samples are fitted on later
+        for _ in range(steps):
+            label = expert(obs["policy"])
+            action = label if actor is None else actor(obs.to(model_device(actor)), stochastic_output=True)
+            observed.append(obs)
+            labels.append(label)
+            obs, reward, done, _ = env.step(action.to(env.device))
+            expert.restart(done)
+            rewards.append(reward)
+            dones.append(done)
+            ended.append(outcome[done > 0].clone())
+    returns, finished = discounted_returns(torch.stack(rewards), torch.stack(dones), gamma)
+    ended = torch.cat(ended)
+    endings = {"success": ek.OUTCOME_SUCCESS, "drop": ek.OUTCOME_DROP, "timeout": ek.OUTCOME_TIMEOUT}
+    rates = {name: float(((ended & int(bit)) != 0).float().mean()) if len(ended) else 0.0
+             for name, bit in endings.items()}  # fmt: skip
+    rates["episodes"] = len(ended)
+    return Rollout(obs=torch.stack(observed).flatten(0, 1), labels=torch.stack(labels).flatten(0, 1),
+                   returns=returns.flatten(), finished=finished.flatten(), rates=rates)  # fmt: skip
+
+
+def model_device(model: torch.nn.Module) -> torch.device:
+    return next(model.parameters()).device
+
+
+def fit(model: torch.nn.Module, obs: TensorDict, targets: torch.Tensor, *, epochs: int, mini_batch_size: int,
+        learning_rate: float, generator: torch.Generator) -> float:  # fmt: skip
+    """Fit ``model(obs)`` (the actor's mean or the critic's value) to ``targets`` by mean squared error with
+    Adam; the last epoch's mean loss."""
+    device = model_device(model)
+    obs, targets = obs.to(device), targets.to(device).reshape(len(targets), -1)
+    params = [p for name, p in model.named_parameters() if not name.startswith("distribution.")]
+    optimizer = torch.optim.Adam(params, lr=learning_rate)
+    for _ in range(epochs):
+        order = torch.randperm(len(targets), generator=generator).to(device)
+        losses = []
+        for batch in order.split(mini_batch_size):
+            loss = torch.nn.functional.mse_loss(model(obs[batch]), targets[batch])
+            optimizer.zero_grad()
+            loss.backward()
+            optimizer.step()
+            losses.append(loss.detach())
+    return float(torch.stack(losses).mean())
+
+
+def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
+    """The DAgger rounds of the module doc; writes ``imitation.pt`` and ``imitation.json``, returns the summary."""
+    from handover.runner import acting_runner, seed_everything, settle_sim
+    from handover.scripted import ScriptedPolicy
+    from handover.task import make_env
+
+    for key in ("rounds", "steps_per_round", "epochs", "mini_batch_size"):
+        if int(cfg[key]) < 1:
+            raise ValueError(f"{key}={cfg[key]} must be >= 1")
+    existing = [name for name in IMITATION_FILES if (run_dir / name).exists()]
+    if existing:
+        raise FileExistsError(f"{run_dir} already holds {', '.join(existing)}; imitate into a new directory")
+    settle_sim(cfg)
+    seed_everything(cfg.seed)
+    env = make_env(cfg)
+    device = cfg.device or str(env.device)
+    runner = acting_runner(cfg.agent, env, device)
+    actor, critic = runner.alg.get_policy(), runner.alg._raw_critic
+    expert = ScriptedPolicy(env)
+    generator = torch.Generator().manual_seed(int(cfg.seed))
+    gamma = float(cfg.agent.algorithm.gamma)
+    fitting = {"epochs": int(cfg.epochs), "mini_batch_size": int(cfg.mini_batch_size),
+               "learning_rate": float(cfg.learning_rate), "generator": generator}  # fmt: skip
+    rollouts, rounds = [], []
+    for k in range(int(cfg.rounds)):
+        actor.eval()
+        rollout = collect(env, expert, None if k == 0 else actor, int(cfg.steps_per_round), gamma)
+        rollouts.append(rollout)
+        actor.train(), critic.train()
+        actor.update_normalization(rollout.obs.to(device))
+        critic.update_normalization(rollout.obs.to(device))
+        obs = torch.cat([r.obs for r in rollouts])
+        finished = torch.cat([r.finished for r in rollouts])
+        returns = torch.cat([r.returns for r in rollouts])
+        actor_loss = fit(actor, obs, torch.cat([r.labels for r in rollouts]), **fitting)
+        critic_loss = fit(critic, obs[finished], returns[finished], **fitting) if finished.any() else None
+        rounds.append({"round": k, "acting": "scripted" if k == 0 else "actor", "samples": len(rollout.labels),
+                       **rollout.rates, "actor_loss": actor_loss, "critic_loss": critic_loss})  # fmt: skip
+        log.info("round %d (%s acting): %d samples, success %.3f drop %.3f of %d episodes; loss actor %.4g "
+                 "critic %s", k, rounds[-1]["acting"], len(rollout.labels), rollout.rates["success"],
+                 rollout.rates["drop"], rollout.rates["episodes"], actor_loss, critic_loss)  # fmt: skip
+    run_dir.mkdir(parents=True, exist_ok=True)
+    runner.save(str(run_dir / "imitation.pt"))
+    summary = {"rounds": rounds, "gamma": gamma, "init_std": float(cfg.agent.actor.distribution_cfg.init_std),
+               "worlds": env.num_envs, "steps_per_round": int(cfg.steps_per_round)}  # fmt: skip
+    with (run_dir / "imitation.json").open("x") as f:
+        json.dump(summary, f, indent=2)
+    return summary
+
+
+@hydra.main(version_base="1.3", config_path="../conf", config_name="imitate")
+def main(cfg: DictConfig) -> None:
+    run_imitation(cfg, Path(HydraConfig.get().runtime.output_dir))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,144 @@
+"""``python -m handover.imitate``: the return targets against a float64 reference, the fit, and the app on
+the real env (CPU) up to a PPO run that starts from its checkpoint."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import torch
+from rsl_rl.models import MLPModel
+from tensordict import TensorDict
+
+from handover.imitate import discounted_returns, fit, run_imitation
+from handover.logging import read_metrics
+from handover.runner import acting_runner
+from handover.runner.checkpoints import read_checkpoint
+from handover.sim.config import compose_config
+from handover.task import make_env
+
+from ._helpers import check_ok, checkpoint_files, run_app
+
+GAMMA = 0.9
+
+
+def returns_reference(rewards: np.ndarray, dones: np.ndarray, gamma: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per world and step: sum of gamma^k r_{t+k} up to the episode's last step (float64), and whether it ended."""
+    steps, worlds = rewards.shape
+    returns, finished = np.zeros((steps, worlds)), np.zeros((steps, worlds), dtype=bool)
+    for w in range(worlds):
+        for t in range(steps):
+            total, k = 0.0, t
+            while k < steps:
+                total += gamma ** (k - t) * rewards[k, w]
+                if dones[k, w]:
+                    finished[t, w] = True
+                    break
+                k += 1
+            returns[t, w] = total
+    return returns, finished
+
+
+def test_discounted_returns_match_a_float64_reference():
+    rng = np.random.default_rng(0)
+    rewards = rng.normal(size=(60, 7))
+    dones = rng.random((60, 7)) < 0.1
+    dones[:, 0] = False  # a world whose one episode never ends
+    returns, finished = discounted_returns(torch.tensor(rewards, dtype=torch.float32),
+                                           torch.tensor(dones, dtype=torch.long), GAMMA)  # fmt: skip
+    expected, expected_finished = returns_reference(rewards, dones, GAMMA)
+    np.testing.assert_allclose(returns.numpy(), expected, rtol=1e-5, atol=1e-5)
+    np.testing.assert_array_equal(finished.numpy(), expected_finished)
+    assert not finished[:, 0].any()
+
+
+def test_discounted_returns_restart_after_an_episode_end():
+    rewards = torch.tensor([[1.0], [2.0], [4.0], [8.0]])
+    dones = torch.tensor([[0], [1], [0], [0]])
+    returns, finished = discounted_returns(rewards, dones, 0.5)
+    assert returns.flatten().tolist() == [2.0, 2.0, 8.0, 8.0]  # 1 + 0.5 * 2; then 4 + 0.5 * 8 (truncated)
+    assert finished.flatten().tolist() == [True, True, False, False]
+
+
+def test_fit_brings_a_model_close_to_its_targets():
+    generator = torch.Generator().manual_seed(0)
+    obs = TensorDict({"policy": torch.randn(2048, 5, generator=generator)}, batch_size=[2048])
+    targets = torch.tanh(obs["policy"] @ torch.randn(5, 3, generator=generator))
+    model = MLPModel(obs, {"actor": ["policy"]}, "actor", 3, hidden_dims=[64, 64], obs_normalization=True,
+                     distribution_cfg={"class_name": "GaussianDistribution", "init_std": 0.3})  # fmt: skip
+    std_before = model.distribution.std_param.detach().clone()
+    before = torch.nn.functional.mse_loss(model(obs), targets).item()
+    loss = fit(model, obs, targets, epochs=30, mini_batch_size=256, learning_rate=3e-3, generator=generator)
+    after = torch.nn.functional.mse_loss(model(obs), targets).item()
+    assert after < before / 20 and loss == pytest.approx(after, rel=0.5)
+    assert torch.equal(model.distribution.std_param, std_before), "the fit must leave the action std alone"
+
+
+WORLDS, STEPS, EPISODE = 4, 45, 40
+SMALL = ["sim=cpu", f"num_envs={WORLDS}", "rounds=2", f"steps_per_round={STEPS}", "epochs=3",
+         f"task.episode_length={EPISODE}", "task.bank_size=64"]  # fmt: skip
+"""Two rounds of 45 steps in 4 worlds with 40-step episodes: every world ends one episode per round."""
+
+
+@pytest.fixture(scope="module")
+def imitation_run(tmp_path_factory):
+    run_dir = tmp_path_factory.mktemp("imitate") / "run"
+    summary = run_imitation(compose_config(SMALL, "imitate"), run_dir)
+    return run_dir, summary
+
+
+@pytest.mark.slow
+def test_imitation_writes_a_checkpoint_before_any_ppo_iteration(imitation_run):
+    run_dir, summary = imitation_run
+    assert json.loads((run_dir / "imitation.json").read_text()) == summary
+    assert [r["acting"] for r in summary["rounds"]] == ["scripted", "actor"]
+    for r in summary["rounds"]:
+        assert r["samples"] == WORLDS * STEPS and r["episodes"] >= WORLDS
+        assert 0.0 <= r["success"] + r["drop"] + r["timeout"] <= 1.0
+        assert np.isfinite(r["actor_loss"]) and np.isfinite(r["critic_loss"])
+
+    checkpoint = read_checkpoint(run_dir / "imitation.pt")
+    assert checkpoint["iter"] is None and checkpoint["infos"]["env_steps"] == 0
+    actor = checkpoint["actor_state_dict"]
+    assert int(actor["obs_normalizer.count"]) == 2 * WORLDS * STEPS  # both rounds' observations
+    assert torch.allclose(actor["distribution.std_param"], torch.full((9,), 0.3))
+
+
+@pytest.mark.slow
+def test_imitation_checkpoint_loads_for_evaluation(imitation_run):
+    run_dir, _ = imitation_run
+    cfg = compose_config(["sim=cpu", "sim.num_envs=2", "task.bank_size=64"], "evaluate")
+    runner = acting_runner(cfg.agent, make_env(cfg), "cpu")
+    runner.load(str(run_dir / "imitation.pt"))
+    assert runner.current_learning_iteration is None
+    assert torch.allclose(runner.alg.get_policy().distribution.std_param, torch.full((9,), 0.3))
+
+
+@pytest.mark.slow
+def test_imitation_refuses_a_dir_that_holds_its_files(imitation_run):
+    run_dir, _ = imitation_run
+    before = {name: (run_dir / name).read_bytes() for name in ("imitation.pt", "imitation.json")}
+    with pytest.raises(FileExistsError, match=r"already holds imitation\.pt, imitation\.json"):
+        run_imitation(compose_config(SMALL, "imitate"), run_dir)
+    assert {name: (run_dir / name).read_bytes() for name in before} == before
+
+
+@pytest.mark.parametrize("key", ["rounds", "steps_per_round", "epochs", "mini_batch_size"])
+def test_imitation_refuses_a_count_below_one(key, tmp_path):
+    with pytest.raises(ValueError, match=f"{key}=0 must be >= 1"):
+        run_imitation(compose_config([*SMALL, f"{key}=0"], "imitate"), tmp_path / "run")
+    assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.slow
+def test_ppo_starts_from_the_imitation_at_iteration_zero(imitation_run, tmp_path):
+    run_dir, _ = imitation_run
+    train_dir = tmp_path / "train"
+    check_ok(run_app("sim=cpu", "num_envs=2", "agent.num_steps_per_env=4", "task.bank_size=64", "max_iterations=1",
+                     f"resume={run_dir / 'imitation.pt'}", f"hydra.run.dir={train_dir}", timeout=900))  # fmt: skip
+    assert checkpoint_files(train_dir) == ["model_0.pt"]
+    assert f"resumed from {run_dir / 'imitation.pt'} (no iteration yet)" in (train_dir / "train.log").read_text()
+    assert list(read_metrics(train_dir)["Loss"]["env_steps"]) == [8]
+    std = read_checkpoint(train_dir / "model_0.pt")["actor_state_dict"]["distribution.std_param"]
+    assert torch.allclose(std, torch.full((9,), 0.3), atol=0.05), "PPO goes on from the imitation's std"
