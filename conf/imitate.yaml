@@ -16,7 +16,7 @@ seed: 0
 num_envs: null          # worlds; null = the sim preset's (sim.num_envs)
 rounds: 4               # round 0: the scripted receiver acts; later rounds: the actor fitted so far
 steps_per_round: 550    # policy steps per world and round (two 275-step episodes)
-epochs: 20              # passes over all samples so far, after each round, for actor and critic alike
+fit_steps: 2000         # Adam steps on random mini-batches of all samples so far, after each round, per model
 mini_batch_size: 4096
 learning_rate: 1.0e-3   # Adam, for the fits only (PPO starts with a fresh optimiser)
 device: null            # torch device of the policy; null = the env's device

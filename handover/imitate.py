@@ -8,7 +8,7 @@ on the same observations and labels every state the actor reaches with its own a
 follow what it observes, not what it did). After each round:
 
 - the actor's and critic's observation normalisers take in the round's observations;
-- the actor's mean is fitted to every label so far (mean squared error);
+- the actor's mean is fitted to every label so far (mean squared error, ``fit_steps`` Adam steps);
 - the critic is fitted to the discounted returns (``agent.algorithm.gamma``) of the finished episodes of
   every round so far; an episode still running at the round's end has no return and is left out, and a
   time-out counts as an end (PPO bootstraps it; close enough for a start).
@@ -73,10 +73,16 @@ class Rollout:
     labels: torch.Tensor
     """The expert's action in each observed state."""
     returns: torch.Tensor
+    """The discounted return from each sample to its episode's end."""
     finished: torch.Tensor
     """Whether the sample's episode ended in the rollout (only those have a return)."""
-    rates: dict[str, float]
-    """Shares of the episodes that ended in the rollout, by ending."""
+    rates: dict[str, float | int]
+    """Shares of the episodes that ended in the rollout, by ending, and (``episodes``) their number."""
+
+
+def model_device(model: torch.nn.Module) -> torch.device:
+    """The device of a model's parameters."""
+    return next(model.parameters()).device
 
 
 def collect(env, expert, actor, steps: int, gamma: float) -> Rollout:
@@ -108,28 +114,26 @@ def collect(env, expert, actor, steps: int, gamma: float) -> Rollout:
                    returns=returns.flatten(), finished=finished.flatten(), rates=rates)  # fmt: skip
 
 
-def model_device(model: torch.nn.Module) -> torch.device:
-    return next(model.parameters()).device
-
-
-def fit(model: torch.nn.Module, obs: TensorDict, targets: torch.Tensor, *, epochs: int, mini_batch_size: int,
+def fit(model: torch.nn.Module, obs: TensorDict, targets: torch.Tensor, *, steps: int, mini_batch_size: int,
         learning_rate: float, generator: torch.Generator) -> float:  # fmt: skip
-    """Fit ``model(obs)`` (the actor's mean or the critic's value) to ``targets`` by mean squared error with
-    Adam; the last epoch's mean loss."""
+    """Fit ``model(obs)`` (the actor's mean or the critic's value) to ``targets`` by mean squared error:
+    ``steps`` Adam steps on mini-batches drawn at random; the mean loss of the last tenth of the steps.
+
+    A fixed number of steps, not of passes over the data, keeps a round's cost the same on 64 CPU worlds
+    and 4,096 GPU ones."""
     device = model_device(model)
     obs, targets = obs.to(device), targets.to(device).reshape(len(targets), -1)
     params = [p for name, p in model.named_parameters() if not name.startswith("distribution.")]
     optimizer = torch.optim.Adam(params, lr=learning_rate)
-    for _ in range(epochs):
-        order = torch.randperm(len(targets), generator=generator).to(device)
-        losses = []
-        for batch in order.split(mini_batch_size):
-            loss = torch.nn.functional.mse_loss(model(obs[batch]), targets[batch])
-            optimizer.zero_grad()
-            loss.backward()
-            optimizer.step()
-            losses.append(loss.detach())
-    return float(torch.stack(losses).mean())
+    losses = []
+    for _ in range(steps):
+        batch = torch.randint(len(targets), (mini_batch_size,), generator=generator).to(device)
+        loss = torch.nn.functional.mse_loss(model(obs[batch]), targets[batch])
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        losses.append(loss.detach())
+    return float(torch.stack(losses[-max(1, steps // 10):]).mean())
 
 
 def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
@@ -138,7 +142,7 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     from handover.scripted import ScriptedPolicy
     from handover.task import make_env
 
-    for key in ("rounds", "steps_per_round", "epochs", "mini_batch_size"):
+    for key in ("rounds", "steps_per_round", "fit_steps", "mini_batch_size"):
         if int(cfg[key]) < 1:
             raise ValueError(f"{key}={cfg[key]} must be >= 1")
     existing = [name for name in IMITATION_FILES if (run_dir / name).exists()]
@@ -153,7 +157,7 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     expert = ScriptedPolicy(env)
     generator = torch.Generator().manual_seed(int(cfg.seed))
     gamma = float(cfg.agent.algorithm.gamma)
-    fitting = {"epochs": int(cfg.epochs), "mini_batch_size": int(cfg.mini_batch_size),
+    fitting = {"steps": int(cfg.fit_steps), "mini_batch_size": int(cfg.mini_batch_size),
                "learning_rate": float(cfg.learning_rate), "generator": generator}  # fmt: skip
     rollouts, rounds = [], []
     for k in range(int(cfg.rounds)):

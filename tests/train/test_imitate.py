@@ -69,14 +69,14 @@ def test_fit_brings_a_model_close_to_its_targets():
                      distribution_cfg={"class_name": "GaussianDistribution", "init_std": 0.3})  # fmt: skip
     std_before = model.distribution.std_param.detach().clone()
     before = torch.nn.functional.mse_loss(model(obs), targets).item()
-    loss = fit(model, obs, targets, epochs=30, mini_batch_size=256, learning_rate=3e-3, generator=generator)
+    loss = fit(model, obs, targets, steps=300, mini_batch_size=256, learning_rate=3e-3, generator=generator)
     after = torch.nn.functional.mse_loss(model(obs), targets).item()
     assert after < before / 20 and loss == pytest.approx(after, rel=0.5)
     assert torch.equal(model.distribution.std_param, std_before), "the fit must leave the action std alone"
 
 
 WORLDS, STEPS, EPISODE = 4, 45, 40
-SMALL = ["sim=cpu", f"num_envs={WORLDS}", "rounds=2", f"steps_per_round={STEPS}", "epochs=3",
+SMALL = ["sim=cpu", f"num_envs={WORLDS}", "rounds=2", f"steps_per_round={STEPS}", "fit_steps=20",
          f"task.episode_length={EPISODE}", "task.bank_size=64"]  # fmt: skip
 """Two rounds of 45 steps in 4 worlds with 40-step episodes: every world ends one episode per round."""
 
@@ -124,7 +124,7 @@ def test_imitation_refuses_a_dir_that_holds_its_files(imitation_run):
     assert {name: (run_dir / name).read_bytes() for name in before} == before
 
 
-@pytest.mark.parametrize("key", ["rounds", "steps_per_round", "epochs", "mini_batch_size"])
+@pytest.mark.parametrize("key", ["rounds", "steps_per_round", "fit_steps", "mini_batch_size"])
 def test_imitation_refuses_a_count_below_one(key, tmp_path):
     with pytest.raises(ValueError, match=f"{key}=0 must be >= 1"):
         run_imitation(compose_config([*SMALL, f"{key}=0"], "imitate"), tmp_path / "run")
