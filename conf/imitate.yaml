@@ -1,5 +1,5 @@
-# python -m handover.imitate [rounds=4] [steps_per_round=550] [num_envs=...]: DAgger from the scripted
-# receiver, a warm start for PPO (handover/imitate.py, docs/training.md). Writes imitation.pt/.json.
+# python -m handover.imitate [rounds=1] [steps_per_round=550] [num_envs=...]: imitation of the scripted
+# receiver (behaviour cloning, DAgger with rounds > 1), a warm start for PPO (handover/imitate.py, docs/training.md). Writes imitation.pt/.json.
 defaults:
   - sim: gpu
   - scene: default
@@ -14,7 +14,8 @@ defaults:
 
 seed: 0
 num_envs: null          # worlds; null = the sim preset's (sim.num_envs)
-rounds: 4               # round 0: the scripted receiver acts; later rounds: the actor fitted so far
+rounds: 1               # round 0: the scripted receiver acts; later rounds (DAgger): the actor fitted so far.
+                        # More than 1 did worse on the prism (docs/benchmarks.md, "Imitating the scripted receiver")
 steps_per_round: 550    # policy steps per world and round (two 275-step episodes)
 fit_steps: 2000         # Adam steps on random mini-batches of all samples so far, after each round, per model
 mini_batch_size: 4096
@@ -23,5 +24,6 @@ device: null            # torch device of the policy; null = the env's device
 agent:
   actor:
     distribution_cfg:
-      init_std: 0.3     # the noise the later rounds act with and PPO starts from: the paper agent's 1.0
-                        # would drown the imitated actions (a full action moves the tool 2 cm per step)
+      init_std: 0.05    # the noise the later rounds act with and PPO starts from: actions are increments of
+                        # the tool target (a full one is 2 cm), so noise adds up; with 0.3 the imitation
+                        # acting succeeded ~1 % of the time, with 0.05 64 % (docs/benchmarks.md)

@@ -1,11 +1,13 @@
-"""Warm-start the receiver from the scripted one: ``python -m handover.imitate [rounds=4] [steps_per_round=550]``.
+"""Warm-start the receiver from the scripted one: ``python -m handover.imitate [rounds=1] [steps_per_round=550]``.
 
-DAgger (Ross, Gordon and Bagnell, 2011) with the scripted receiver (:mod:`handover.scripted`) as the
-expert. Every round resets all worlds and runs ``steps_per_round`` policy steps. In round 0 the expert
-acts; in every later round the actor fitted so far acts, sampling its Gaussian (std
+Behaviour cloning of the scripted receiver (:mod:`handover.scripted`), with optional DAgger rounds (Ross,
+Gordon and Bagnell, 2011). Every round resets all worlds and runs ``steps_per_round`` policy steps. In
+round 0 the expert acts; in every later round the actor fitted so far acts, sampling its Gaussian (std
 ``agent.actor.distribution_cfg.init_std``, the noise PPO starts with), while the expert runs alongside
-on the same observations and labels every state the actor reaches with its own action (its phases
-follow what it observes, not what it did). After each round:
+on the same observations and labels every state the actor reaches with its own action. The expert's
+phases follow what it observes, but two of them end on a timer (closing, settling), so off its own path
+its labels can be wrong: on the prism, later rounds made the imitation worse (docs/benchmarks.md), and
+the default is one round. After each round:After each round:
 
 - the actor's and critic's observation normalisers take in the round's observations;
 - the actor's mean is fitted to every label so far (mean squared error, ``fit_steps`` Adam steps);

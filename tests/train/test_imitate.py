@@ -76,8 +76,11 @@ def test_fit_brings_a_model_close_to_its_targets():
 
 
 WORLDS, STEPS, EPISODE = 4, 45, 40
+INIT_STD = 0.2
+"""The actor's std asked for (not the preset's, so the test sees that this one is saved and trained on)."""
 SMALL = ["sim=cpu", f"num_envs={WORLDS}", "rounds=2", f"steps_per_round={STEPS}", "fit_steps=20",
-         f"task.episode_length={EPISODE}", "task.bank_size=64"]  # fmt: skip
+         f"task.episode_length={EPISODE}", "task.bank_size=64",
+         f"agent.actor.distribution_cfg.init_std={INIT_STD}"]  # fmt: skip
 """Two rounds of 45 steps in 4 worlds with 40-step episodes: every world ends one episode per round."""
 
 
@@ -102,7 +105,7 @@ def test_imitation_writes_a_checkpoint_before_any_ppo_iteration(imitation_run):
     assert checkpoint["iter"] is None and checkpoint["infos"]["env_steps"] == 0
     actor = checkpoint["actor_state_dict"]
     assert int(actor["obs_normalizer.count"]) == 2 * WORLDS * STEPS  # both rounds' observations
-    assert torch.allclose(actor["distribution.std_param"], torch.full((9,), 0.3))
+    assert torch.allclose(actor["distribution.std_param"], torch.full((9,), INIT_STD))
 
 
 @pytest.mark.slow
@@ -112,7 +115,7 @@ def test_imitation_checkpoint_loads_for_evaluation(imitation_run):
     runner = acting_runner(cfg.agent, make_env(cfg), "cpu")
     runner.load(str(run_dir / "imitation.pt"))
     assert runner.current_learning_iteration is None
-    assert torch.allclose(runner.alg.get_policy().distribution.std_param, torch.full((9,), 0.3))
+    assert torch.allclose(runner.alg.get_policy().distribution.std_param, torch.full((9,), INIT_STD))
 
 
 @pytest.mark.slow
@@ -141,4 +144,4 @@ def test_ppo_starts_from_the_imitation_at_iteration_zero(imitation_run, tmp_path
     assert f"resumed from {run_dir / 'imitation.pt'} (no iteration yet)" in (train_dir / "train.log").read_text()
     assert list(read_metrics(train_dir)["Loss"]["env_steps"]) == [8]
     std = read_checkpoint(train_dir / "model_0.pt")["actor_state_dict"]["distribution.std_param"]
-    assert torch.allclose(std, torch.full((9,), 0.3), atol=0.05), "PPO goes on from the imitation's std"
+    assert torch.allclose(std, torch.full((9,), INIT_STD), atol=0.05), "PPO goes on from the imitation's std"

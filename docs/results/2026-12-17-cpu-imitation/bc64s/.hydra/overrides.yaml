@@ -1,0 +1,4 @@
+- sim=cpu
+- num_envs=64
+- rounds=2
+- agent.actor.distribution_cfg.init_std=0.05

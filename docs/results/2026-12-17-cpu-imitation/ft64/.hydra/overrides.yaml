@@ -1,0 +1,5 @@
+- sim=cpu
+- num_envs=64
+- time_budget_s=600
+- save_interval=20
+- resume=/tmp/imit/r64/imitation.pt

@@ -1,0 +1,5 @@
+- sim=cpu
+- num_envs=64
+- time_budget_s=480
+- save_interval=50
+- resume=/tmp/imit/bc64_std005.pt

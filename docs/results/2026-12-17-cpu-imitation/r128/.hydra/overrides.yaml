@@ -1,0 +1,4 @@
+- sim=cpu
+- num_envs=128
+- rounds=6
+- epochs=40
