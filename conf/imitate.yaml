@@ -1,5 +1,6 @@
 # python -m handover.imitate [rounds=1] [steps_per_round=550] [num_envs=...]: imitation of the scripted
-# receiver (behaviour cloning, DAgger with rounds > 1), a warm start for PPO (handover/imitate.py, docs/training.md). Writes imitation.pt/.json.
+# receiver (behaviour cloning; DAgger with rounds > 1), a warm start for PPO. Writes imitation.pt and
+# imitation.json into the run dir (handover/imitate.py, docs/training.md "Warm start").
 defaults:
   - sim: gpu
   - scene: default

@@ -7,7 +7,7 @@ round 0 the expert acts; in every later round the actor fitted so far acts, samp
 on the same observations and labels every state the actor reaches with its own action. The expert's
 phases follow what it observes, but two of them end on a timer (closing, settling), so off its own path
 its labels can be wrong: on the prism, later rounds made the imitation worse (docs/benchmarks.md), and
-the default is one round. After each round:After each round:
+the default is one round. After each round:
 
 - the actor's and critic's observation normalisers take in the round's observations;
 - the actor's mean is fitted to every label so far (mean squared error, ``fit_steps`` Adam steps);
@@ -139,7 +139,7 @@ def fit(model: torch.nn.Module, obs: TensorDict, targets: torch.Tensor, *, steps
 
 
 def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
-    """The DAgger rounds of the module doc; writes ``imitation.pt`` and ``imitation.json``, returns the summary."""
+    """The rounds of the module doc; writes ``imitation.pt`` and ``imitation.json``, returns the summary."""
     from handover.runner import acting_runner, seed_everything, settle_sim
     from handover.scripted import ScriptedPolicy
     from handover.task import make_env
