@@ -123,13 +123,27 @@ class HandoverRunner(OnPolicyRunner):
         device: Torch device of the policy.
         deadline: ``time.monotonic()`` after which training stops at the end of an iteration, with
             a checkpoint of that iteration, or None for no budget.
+        critic_warmup_iterations: The run's iterations 0..k-1 in which only the critic learns (the
+            actor's parameters held): for a start from :mod:`handover.imitate`, whose critic is rough.
     """
 
     def __init__(
-        self, env: VecEnv, train_cfg: dict, log_dir: str | Path | None, device: str, *, deadline: float | None = None
+        self,
+        env: VecEnv,
+        train_cfg: dict,
+        log_dir: str | Path | None,
+        device: str,
+        *,
+        deadline: float | None = None,
+        critic_warmup_iterations: int = 0,
     ) -> None:
+        if critic_warmup_iterations < 0:
+            raise ValueError(f"critic_warmup_iterations={critic_warmup_iterations} must be >= 0")
         log_dir = None if log_dir is None else str(log_dir)
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
+        self.critic_warmup_iterations = critic_warmup_iterations
+        self.iteration_callbacks.append(self._end_critic_warmup)
+        self._schedule_after_warmup = self.alg.schedule
         self.logger = ProgressLogger(
             deadline=deadline,
             log_dir=log_dir,
@@ -166,12 +180,27 @@ class HandoverRunner(OnPolicyRunner):
 
     def learn(self, num_learning_iterations: int, init_at_random_ep_len: bool = False) -> None:
         """Run RSL-RL's loop; when the time budget runs out, save the last iteration and return."""
+        start = 0 if self.current_learning_iteration is None else self.current_learning_iteration + 1
+        self._hold_actor(start < self.critic_warmup_iterations)
         try:
             super().learn(num_learning_iterations, init_at_random_ep_len)
         except TimeBudgetExhausted as stop:
             log.info("%s: stopping", stop)
             if self.logger.writer is not None:  # rank 0 only, as RSL-RL's own saves
                 self.save(str(Path(self.logger.log_dir) / checkpoint_name(self.current_learning_iteration)))
+
+    def _hold_actor(self, held: bool) -> None:
+        """Freeze or free the actor's parameters (mean and std). While frozen the learning rate stays
+        fixed: the adaptive schedule would read the frozen actor's zero KL as room to raise it, for the
+        critic alone, up to its maximum."""
+        for parameter in self.alg.get_policy().parameters():
+            parameter.requires_grad_(not held)
+        self.alg.schedule = "fixed" if held else self._schedule_after_warmup
+
+    def _end_critic_warmup(self, runner: OnPolicyRunner, it: int, loss_dict: dict, stats_dict: dict) -> None:
+        if it == self.critic_warmup_iterations - 1:
+            self._hold_actor(False)
+            log.info("critic warm-up done after iteration %d: the actor learns from the next one", it)
 
     def save(self, path: str, infos: dict | None = None) -> None:
         """Write the checkpoint with the RNG states in ``infos["rng"]``, the env steps collected in

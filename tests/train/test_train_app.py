@@ -147,6 +147,32 @@ def test_checkpoint_of_another_observation_size_fails_clearly(trained_run, tmp_p
     assert "actor.mlp.0.weight: checkpoint (256, 17), model (256, 20)" in result.stderr
 
 
+def test_critic_warmup_holds_the_actor_and_the_learning_rate(tmp_path):
+    """With ``critic_warmup_iterations=2`` iterations 0 and 1 change only the critic, at the configured
+    learning rate; from iteration 2 the actor learns too and the adaptive schedule is back."""
+    run_dir = tmp_path / "run"
+    result = check_ok(run_app(*TINY, "max_iterations=4", "save_interval=1", "critic_warmup_iterations=2",
+                              f"hydra.run.dir={run_dir}"))  # fmt: skip
+    models = [read_checkpoint(run_dir / f"model_{it}.pt") for it in range(4)]
+
+    def same(a: dict, b: dict) -> bool:
+        return all(torch.equal(a[key], b[key]) for key in a if not key.startswith("obs_normalizer"))
+
+    actors, critics = [m["actor_state_dict"] for m in models], [m["critic_state_dict"] for m in models]
+    assert same(actors[0], actors[1]) and not same(actors[1], actors[2]) and not same(actors[2], actors[3])
+    assert not same(critics[0], critics[1])
+    rates = read_metrics(run_dir)["Optimizer"]["learning_rate"]
+    configured = compose_train(*TINY).agent.algorithm.learning_rate
+    assert rates[:2].tolist() == pytest.approx([configured, configured])
+    assert rates[2] != pytest.approx(configured), "the adaptive schedule moves the rate again"
+    assert "critic warm-up done after iteration 1" in (run_dir / "train.log").read_text(), result.stderr[-2000:]
+
+
+def test_negative_critic_warmup_is_refused(tmp_path):
+    result = run_app(*TINY, "critic_warmup_iterations=-1", f"hydra.run.dir={tmp_path / 'run'}")
+    assert result.returncode != 0 and "critic_warmup_iterations=-1 must be >= 0" in result.stderr
+
+
 def test_checkpoints_are_never_overwritten(tmp_path):
     """Writing a checkpoint over an existing file raises and leaves the file untouched."""
     path = tmp_path / "model_0.pt"
