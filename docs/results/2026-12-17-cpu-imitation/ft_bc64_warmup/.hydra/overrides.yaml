@@ -1,0 +1,6 @@
+- sim=cpu
+- num_envs=64
+- time_budget_s=420
+- save_interval=50
+- critic_warmup_iterations=30
+- resume=/tmp/imit/bc64_std005.pt
