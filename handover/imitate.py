@@ -140,6 +140,7 @@ def fit(model: torch.nn.Module, obs: TensorDict, targets: torch.Tensor, *, steps
 
 def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     """The rounds of the module doc; writes ``imitation.pt`` and ``imitation.json``, returns the summary."""
+    from handover.evaluate import write_new
     from handover.runner import acting_runner, seed_everything, settle_sim
     from handover.scripted import ScriptedPolicy
     from handover.task import make_env
@@ -184,8 +185,7 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     runner.save(str(run_dir / "imitation.pt"))
     summary = {"rounds": rounds, "gamma": gamma, "init_std": float(cfg.agent.actor.distribution_cfg.init_std),
                "worlds": env.num_envs, "steps_per_round": int(cfg.steps_per_round)}  # fmt: skip
-    with (run_dir / "imitation.json").open("x") as f:
-        json.dump(summary, f, indent=2)
+    write_new(run_dir / "imitation.json", json.dumps(summary, indent=2))
     return summary
 
 
