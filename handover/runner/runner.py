@@ -236,6 +236,9 @@ class HandoverRunner(OnPolicyRunner):
         the CPU (``load_state_dict`` copies the tensors to the model's and optimiser's device).
         Under torchrun only rank 0 restores the RNG states (they are rank 0's); the other ranks keep
         their ``seed + rank`` ones, or all ranks would draw the same action noise.
+        A checkpoint without an iteration (:mod:`handover.imitate`'s warm start) has never stepped its
+        optimiser, so the configured one is kept: loading it would replace the configured learning
+        rate with the one the checkpoint was written under.
 
         Raises:
             CheckpointMismatchError: The checkpoint's tensors do not fit the configured model.
@@ -244,6 +247,8 @@ class HandoverRunner(OnPolicyRunner):
         check_state_shapes("actor", loaded["actor_state_dict"], self.alg.get_policy())
         check_state_shapes("critic", loaded["critic_state_dict"], self.alg._raw_critic)  # not torch.compile's wrapper
         infos = loaded["infos"] or {}
+        if loaded["iter"] is None:
+            load_cfg = {**(load_cfg or self.alg.get_default_load_cfg()), "optimizer": False}
         if self.alg.load(loaded, load_cfg, strict) and loaded["iter"] is not None:
             self.current_learning_iteration = loaded["iter"]
             # The metrics count on from the checkpoint's env steps, whatever this run's world count.

@@ -139,9 +139,13 @@ def test_ppo_starts_from_the_imitation_at_iteration_zero(imitation_run, tmp_path
     run_dir, _ = imitation_run
     train_dir = tmp_path / "train"
     check_ok(run_app("sim=cpu", "num_envs=2", "agent.num_steps_per_env=4", "task.bank_size=64", "max_iterations=1",
+                     "agent.algorithm.schedule=fixed", "agent.algorithm.learning_rate=3e-4",
                      f"resume={run_dir / 'imitation.pt'}", f"hydra.run.dir={train_dir}", timeout=900))  # fmt: skip
     assert checkpoint_files(train_dir) == ["model_0.pt"]
     assert f"resumed from {run_dir / 'imitation.pt'} (no iteration yet)" in (train_dir / "train.log").read_text()
     assert list(read_metrics(train_dir)["Loss"]["env_steps"]) == [8]
     std = read_checkpoint(train_dir / "model_0.pt")["actor_state_dict"]["distribution.std_param"]
     assert torch.allclose(std, torch.full((9,), INIT_STD), atol=0.05), "PPO goes on from the imitation's std"
+    optimizer = read_checkpoint(train_dir / "model_0.pt")["optimizer_state_dict"]
+    (learning_rate,) = {group["lr"] for group in optimizer["param_groups"]}
+    assert learning_rate == pytest.approx(3e-4), "the configured learning rate, not the one imitation.pt was written with"
