@@ -18,5 +18,6 @@ time_budget_s: null   # wall-clock budget [s]; the run stops after the iteration
 resume: null          # null | a run dir (its latest model_<it>.pt) | a checkpoint file
 save_interval: 100    # checkpoint every this many iterations, and after the last one
 critic_warmup_iterations: 0  # the run's first iterations in which only the critic learns (for resume=<imitation.pt>)
+fixed_actor_normalizer: false  # true: the actor's observation normaliser keeps the statistics it starts with (a warm start's)
 device: null          # torch device of the policy; null = the env's device
 env_factory: handover.task:make_env   # "module:function" that builds the VecEnv from this config

@@ -75,7 +75,8 @@ def train(cfg: DictConfig) -> None:
     deadline = started + cfg.time_budget_s if cfg.time_budget_s is not None else None
     with process_group(rank, device):
         runner = HandoverRunner(env, train_cfg, run_dir if rank.is_main else None, device, deadline=deadline,
-                                critic_warmup_iterations=cfg.critic_warmup_iterations)  # fmt: skip
+                                critic_warmup_iterations=cfg.critic_warmup_iterations,
+                                fixed_actor_normalizer=cfg.fixed_actor_normalizer)  # fmt: skip
         runner.add_git_repo_to_log(str(REPO_DIR))
         if checkpoint is not None:
             runner.load(str(checkpoint))

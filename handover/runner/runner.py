@@ -15,6 +15,7 @@ from typing import Any
 import torch
 import torch.distributed as dist
 from rsl_rl.env import VecEnv
+from rsl_rl.modules import EmpiricalNormalization
 from rsl_rl.runners import OnPolicyRunner
 from rsl_rl.utils.logger import Logger
 
@@ -124,7 +125,10 @@ class HandoverRunner(OnPolicyRunner):
         deadline: ``time.monotonic()`` after which training stops at the end of an iteration, with
             a checkpoint of that iteration, or None for no budget.
         critic_warmup_iterations: The run's iterations 0..k-1 in which only the critic learns (the
-            actor's parameters held): for a start from :mod:`handover.imitate`, whose critic is rough.
+            actor's parameters and observation normaliser held): for a start from
+            :mod:`handover.imitate`, whose critic is rough.
+        fixed_actor_normalizer: Keep the actor's observation normaliser at the statistics it starts
+            with for the whole run (a warm start's: the states the imitation was fitted on).
     """
 
     def __init__(
@@ -136,12 +140,14 @@ class HandoverRunner(OnPolicyRunner):
         *,
         deadline: float | None = None,
         critic_warmup_iterations: int = 0,
+        fixed_actor_normalizer: bool = False,
     ) -> None:
         if critic_warmup_iterations < 0:
             raise ValueError(f"critic_warmup_iterations={critic_warmup_iterations} must be >= 0")
         log_dir = None if log_dir is None else str(log_dir)
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
         self.critic_warmup_iterations = critic_warmup_iterations
+        self.fixed_actor_normalizer = fixed_actor_normalizer
         self.iteration_callbacks.append(self._end_critic_warmup)
         self._schedule_after_warmup = self.alg.schedule
         self.logger = ProgressLogger(
@@ -190,11 +196,18 @@ class HandoverRunner(OnPolicyRunner):
                 self.save(str(Path(self.logger.log_dir) / checkpoint_name(self.current_learning_iteration)))
 
     def _hold_actor(self, held: bool) -> None:
-        """Freeze or free the actor's parameters (mean and std). While frozen the learning rate stays
-        fixed: the adaptive schedule would read the frozen actor's zero KL as room to raise it, for the
-        critic alone, up to its maximum."""
-        for parameter in self.alg.get_policy().parameters():
+        """Freeze or free the actor: its parameters (mean and std) and its observation normaliser, whose
+        running statistics would otherwise shift its inputs under it (the rollouts' states are not the
+        ones it was fitted on). While frozen the learning rate stays fixed: the adaptive schedule would
+        read the frozen actor's zero KL as room to raise it, for the critic alone, up to its maximum."""
+        actor = self.alg.get_policy()
+        for parameter in actor.parameters():
             parameter.requires_grad_(not held)
+        normalizer = actor.obs_normalizer
+        if isinstance(normalizer, EmpiricalNormalization):  # an Identity without obs_normalization
+            # RSL-RL's normaliser stops updating once its count reaches `until`; None: never stops.
+            frozen = held or self.fixed_actor_normalizer
+            normalizer.until = int(normalizer.count) if frozen else None
         self.alg.schedule = "fixed" if held else self._schedule_after_warmup
 
     def _end_critic_warmup(self, runner: OnPolicyRunner, it: int, loss_dict: dict, stats_dict: dict) -> None:

@@ -147,25 +147,44 @@ def test_checkpoint_of_another_observation_size_fails_clearly(trained_run, tmp_p
     assert "actor.mlp.0.weight: checkpoint (256, 17), model (256, 20)" in result.stderr
 
 
+def same_state(a: dict, b: dict, prefix: str = "") -> bool:
+    """Whether two state dicts hold equal tensors under the keys that start with ``prefix``."""
+    return all(torch.equal(a[key], b[key]) for key in a if key.startswith(prefix))
+
+
 def test_critic_warmup_holds_the_actor_and_the_learning_rate(tmp_path):
     """With ``critic_warmup_iterations=2`` iterations 0 and 1 change only the critic, at the configured
-    learning rate; from iteration 2 the actor learns too and the adaptive schedule is back."""
+    learning rate; the actor's observation normaliser is held too. From iteration 2 the actor learns
+    and its normaliser updates, and the adaptive schedule is back."""
     run_dir = tmp_path / "run"
     result = check_ok(run_app(*TINY, "max_iterations=4", "save_interval=1", "critic_warmup_iterations=2",
                               f"hydra.run.dir={run_dir}"))  # fmt: skip
     models = [read_checkpoint(run_dir / f"model_{it}.pt") for it in range(4)]
-
-    def same(a: dict, b: dict) -> bool:
-        return all(torch.equal(a[key], b[key]) for key in a if not key.startswith("obs_normalizer"))
-
     actors, critics = [m["actor_state_dict"] for m in models], [m["critic_state_dict"] for m in models]
-    assert same(actors[0], actors[1]) and not same(actors[1], actors[2]) and not same(actors[2], actors[3])
-    assert not same(critics[0], critics[1])
+    assert same_state(actors[0], actors[1]), "held: weights, std and normaliser"
+    assert not same_state(actors[1], actors[2], "mlp") and not same_state(actors[2], actors[3], "mlp")
+    assert not same_state(actors[2], actors[3], "obs_normalizer"), "released: the normaliser learns again"
+    assert not same_state(critics[0], critics[1], "mlp") and not same_state(critics[0], critics[1], "obs_normalizer")
     rates = read_metrics(run_dir)["Optimizer"]["learning_rate"]
     configured = compose_train(*TINY).agent.algorithm.learning_rate
     assert rates[:2].tolist() == pytest.approx([configured, configured])
     assert rates[2] != pytest.approx(configured), "the adaptive schedule moves the rate again"
     assert "critic warm-up done after iteration 1" in (run_dir / "train.log").read_text(), result.stderr[-2000:]
+
+
+def test_fixed_actor_normalizer_keeps_the_statistics_it_starts_with(trained_run, tmp_path):
+    """``fixed_actor_normalizer=true`` on a resume: the actor's normaliser stays the checkpoint's while its
+    weights learn; the critic's normaliser still updates."""
+    trained, _ = trained_run
+    run_dir = tmp_path / "fixed"
+    check_ok(run_app(*TINY, "max_iterations=5", "save_interval=1", "fixed_actor_normalizer=true",
+                     f"resume={trained / 'model_2.pt'}", f"hydra.run.dir={run_dir}"))  # fmt: skip
+    start = read_checkpoint(trained / "model_2.pt")
+    models = [read_checkpoint(run_dir / f"model_{it}.pt") for it in (3, 4)]
+    for model in models:
+        assert same_state(start["actor_state_dict"], model["actor_state_dict"], "obs_normalizer")
+        assert not same_state(start["actor_state_dict"], model["actor_state_dict"], "mlp")
+    assert not same_state(start["critic_state_dict"], models[-1]["critic_state_dict"], "obs_normalizer")
 
 
 def test_negative_critic_warmup_is_refused(tmp_path):

@@ -1,0 +1,6 @@
+- sim=cpu
+- num_envs=64
+- max_iterations=130
+- resume=.gpu/imitation.pt
+- critic_warmup_iterations=30
+- agent.algorithm.learning_rate=1e-4
