@@ -18,9 +18,10 @@ the default is one round. After each round:
 The run dir (Hydra's) gets ``imitation.pt``, an RSL-RL checkpoint from before any PPO iteration, and
 ``imitation.json`` (per round: who acted, samples, the rates of the episodes that ended in it, the fit
 losses). ``python -m handover.evaluate checkpoint=<imitation.pt>`` evaluates the actor's mean;
-``python -m handover.train resume=<imitation.pt>`` starts PPO from it at iteration 0 with a fresh
-optimiser. Train and evaluate with the ``task`` and ``agent`` groups used here (observation groups,
-network sizes). Nothing existing is overwritten.
+``python -m handover.train resume=<imitation.pt>`` starts PPO from it at iteration 0 with the configured
+optimiser (with ``critic_warmup_iterations`` and ``fixed_actor_normalizer``: docs/training.md). Train
+and evaluate with the ``task`` and ``agent`` groups used here (observation groups, network sizes).
+Nothing existing is overwritten.
 """
 
 from __future__ import annotations

@@ -144,6 +144,8 @@ class HandoverRunner(OnPolicyRunner):
     ) -> None:
         if critic_warmup_iterations < 0:
             raise ValueError(f"critic_warmup_iterations={critic_warmup_iterations} must be >= 0")
+        if not isinstance(fixed_actor_normalizer, bool):
+            raise ValueError(f"fixed_actor_normalizer={fixed_actor_normalizer!r}: must be true or false")
         log_dir = None if log_dir is None else str(log_dir)
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
         self.critic_warmup_iterations = critic_warmup_iterations

@@ -148,4 +148,4 @@ def test_ppo_starts_from_the_imitation_at_iteration_zero(imitation_run, tmp_path
     assert torch.allclose(std, torch.full((9,), INIT_STD), atol=0.05), "PPO goes on from the imitation's std"
     optimizer = read_checkpoint(train_dir / "model_0.pt")["optimizer_state_dict"]
     (learning_rate,) = {group["lr"] for group in optimizer["param_groups"]}
-    assert learning_rate == pytest.approx(3e-4), "the configured learning rate, not the one imitation.pt was written with"
+    assert learning_rate == pytest.approx(3e-4), "the configured rate, not the one imitation.pt was written with"

@@ -192,6 +192,11 @@ def test_negative_critic_warmup_is_refused(tmp_path):
     assert result.returncode != 0 and "critic_warmup_iterations=-1 must be >= 0" in result.stderr
 
 
+def test_a_non_boolean_fixed_actor_normalizer_is_refused(tmp_path):
+    result = run_app(*TINY, "fixed_actor_normalizer=yes_please", f"hydra.run.dir={tmp_path / 'run'}")
+    assert result.returncode != 0 and "fixed_actor_normalizer='yes_please': must be true or false" in result.stderr
+
+
 def test_checkpoints_are_never_overwritten(tmp_path):
     """Writing a checkpoint over an existing file raises and leaves the file untouched."""
     path = tmp_path / "model_0.pt"
