@@ -1,0 +1,9 @@
+- sim=cpu
+- num_envs=256
+- max_iterations=70
+- resume=.gpu/imitation.pt
+- critic_warmup_iterations=20
+- agent.algorithm.learning_rate=1e-4
+- agent.algorithm.schedule=fixed
+- task.success_counts_as_timeout=true
+- fixed_actor_normalizer=true
