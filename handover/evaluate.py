@@ -53,11 +53,11 @@ def _checkpoint_policy(cfg: DictConfig, env, device: str):
 
 
 def _scripted_policy(env):
-    """The scripted receiver as a policy of the observations (it keeps per-world phases)."""
+    """The scripted receiver as a policy of the observations."""
     from handover.scripted import ScriptedPolicy
 
     policy = ScriptedPolicy(env)
-    return (lambda obs: policy(obs["policy"])), policy.restart
+    return lambda obs: policy(obs["policy"])
 
 
 EVAL_FILES = ("eval.json", "eval.md", "eval.mcap")
@@ -102,11 +102,7 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     torch.manual_seed(cfg.seed)
     env = make_env(cfg)
     device = cfg.device or str(env.device)
-    on_dones = None
-    if cfg.policy == "scripted":
-        act, on_dones = _scripted_policy(env)
-    else:
-        act = _checkpoint_policy(cfg, env, device)
+    act = _scripted_policy(env) if cfg.policy == "scripted" else _checkpoint_policy(cfg, env, device)
 
     scene = env.scene
     bodies, views = scene.torch_views(), env.task_views()
@@ -145,8 +141,6 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
             tracker.update(dones, views["outcome"], bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm],
                            bodies["giver_object_force"], bodies["overflow_count"], rewards,
                            views["grasp_step"])  # fmt: skip
-            if on_dones is not None:
-                on_dones(dones)
             if not bool(tracker.pending.any()):
                 break
             observe(step, tracker.pending)

@@ -94,7 +94,6 @@ def collect(env, expert, actor, steps: int, gamma: float) -> Rollout:
 
     outcome = env.task_views()["outcome"]
     obs = env.reset()
-    expert.restart(torch.ones(env.num_envs, dtype=torch.long, device=env.device))
     observed, labels, rewards, dones, ended = [], [], [], [], []
     with torch.no_grad():  # not inference_mode: the samples are fitted on later
         for _ in range(steps):
@@ -103,7 +102,6 @@ def collect(env, expert, actor, steps: int, gamma: float) -> Rollout:
             observed.append(obs)
             labels.append(label)
             obs, reward, done, _ = env.step(action.to(env.device))
-            expert.restart(done)
             rewards.append(reward)
             dones.append(done)
             ended.append(outcome[done > 0].clone())

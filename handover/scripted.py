@@ -2,10 +2,11 @@
 
 It reads only the policy observations (tool and grasp frame poses in the receiver base frame) plus
 two constants of the env (the hand frame in the tool frame, the target), and per world: moves the
-hand frame to a pre-grasp pose behind the grasp frame along the palm normal with the grasp frame's
-orientation, moves in, closes the three synergies, then carries the object to the target while
-squeezing. It prints the outcome rates of each world's first episode. Overrides are Hydra overrides
-of ``conf/train.yaml`` (``object=cylinder``, ``perturbation=moving_giver``, ``task.bank_size=512``).
+hand frame towards a pre-grasp pose behind the grasp frame along the palm normal with the grasp
+frame's orientation and, the better aligned, the closer to the grasp point; there closes the three
+synergies, then carries the object to the target while squeezing. It prints the outcome rates of
+each world's first episode. Overrides are Hydra overrides of ``conf/train.yaml`` (``object=cylinder``,
+``perturbation=moving_giver``, ``task.bank_size=512``).
 """
 
 from __future__ import annotations
@@ -17,12 +18,18 @@ import numpy as np
 import torch
 from scipy.spatial.transform import Rotation
 
-APPROACH, MOVE_IN, CLOSE, SETTLE, CARRY = range(5)
+APPROACH, CLOSE, CARRY = range(3)
 
 
 @dataclass(kw_only=True)
 class ScriptedReceiver:
-    """Gains and thresholds of the scripted controller (metres, radians, policy steps)."""
+    """Gains and thresholds of the scripted controller (metres, radians; flexions are synergy means [rad]).
+
+    It keeps no state: every step its phase is read from the observation alone. So an actor can imitate it
+    exactly, and it labels any state (DAgger's) with the action of that state's phase. An earlier version
+    ran a phase machine with timers; on the same 128 worlds it handed over 86.7 % against this one's 93.0 %
+    (docs/task.md, "The scripted receiver").
+    """
 
     pre_grasp_distance: float = 0.08
     """How far behind the grasp frame, along its x axis (the palm normal), the approach aims [m]."""
@@ -30,13 +37,24 @@ class ScriptedReceiver:
     """How far short of the grasp frame, along its x (the palm normal), the hand frame stops [m]: room for the
     fingers to close (1 cm past the grasp frame instead, most objects slipped out of the squeeze)."""
     position_tolerance: float = 0.01
+    """Offset [m] of the hand frame from the grasp frame's x axis that counts as aligned."""
     rotation_tolerance: float = 0.1
-    move_in_tolerance: float = 0.006
+    """Angle [rad] between the hand and grasp frames that counts as aligned."""
+    funnel_width: float = 3.0
+    """Misalignment, in tolerances beyond one (the larger of the two ratios), over which the hand's goal
+    slides from the grasp point back to the pre-grasp point: "align, then move in" without a switch that
+    flips back and forth (1.0 handed over 3 % fewer)."""
+    close_tolerance: float = 0.006
+    """Hand frame this close to its grasp point [m], and aligned: the fingers close, the arm holds still."""
+    closing_flexion: float = 1.1
+    """First synergy above this: the fingers have begun to close (the preshape stops at 1.0). They go on
+    closing with the arm still, also when the object moved off the grasp point meanwhile."""
     closed_flexion: float = 1.4
-    """Mean angle [rad] of the first synergy's joints at which the hand counts as closed."""
-    close_max_steps: int = 120
-    settle_steps: int = 30
-    """Steps to hold still after closing, while the giver lets go."""
+    """First synergy at this: the hand is closed on the object."""
+    settled_flexion: float = 1.45
+    """Second synergy at this, the first closed: carry. The second synergy goes on closing for about 30
+    steps after the first is stopped by the object, the observable clock by which the giver's hand has
+    let go (it opens at 2 rad/s from the grasp; carrying at once dropped 10 % more)."""
     gain: float = 0.8
     """Fraction of the remaining pose error commanded per step."""
     carry_speed: float = 0.3
@@ -44,25 +62,22 @@ class ScriptedReceiver:
     preshape: tuple[float, float, float] = (1.0, 0.8, 0.8)
     """Synergy means [rad] the hand curls to while approaching: the fingers stay clear of the object."""
 
-    def reset(self, num_envs: int, device) -> None:
-        self.phase = torch.full((num_envs,), APPROACH, dtype=torch.long, device=device)
-        self.timer = torch.zeros(num_envs, dtype=torch.long, device=device)
-
     def act(self, obs: torch.Tensor, hand_in_tool: torch.Tensor, target: torch.Tensor, *, translation_step: float,
             rotation_step: float) -> torch.Tensor:  # fmt: skip
         """Actions (N, 9) from the policy observations (N, 17); ``hand_in_tool``, ``target``: (p, q xyzw)."""
         tool_p, tool_r = _pose_from_obs(obs[:, 0:7])
         grasp_p, grasp_r = _pose_from_obs(obs[:, 7:14])
-        target = target.cpu().double().numpy()
+        synergies = obs[:, 14:17].cpu().numpy()
         offset = hand_in_tool[:3].cpu().numpy()
         in_tool_r = Rotation.from_quat(hand_in_tool[3:].cpu().numpy())
         hand_p, hand_r = tool_p + tool_r.apply(offset), tool_r * in_tool_r
 
-        goal_p, goal_r = self._hand_goal(hand_p, grasp_p, grasp_r, target)
-        error_p = torch.as_tensor(np.linalg.norm(goal_p - hand_p, axis=1), device=obs.device)
-        error_r = torch.as_tensor((goal_r * hand_r.inv()).magnitude(), device=obs.device)
-        self._advance(error_p, error_r, obs[:, 14])
-        goal_p, goal_r = self._hand_goal(hand_p, grasp_p, grasp_r, target)
+        hand_in_grasp = grasp_r.inv().apply(hand_p - grasp_p)
+        misalignment = np.maximum(np.linalg.norm(hand_in_grasp[:, 1:], axis=1) / self.position_tolerance,
+                                  (grasp_r.inv() * hand_r).magnitude() / self.rotation_tolerance)  # fmt: skip
+        phase = self._phase(hand_in_grasp, misalignment, synergies)
+        depth = np.clip((1.0 + self.funnel_width - misalignment) / self.funnel_width, 0.0, 1.0)
+        goal_p, goal_r = self._hand_goal(phase, depth, hand_p, grasp_p, grasp_r, target.cpu().double().numpy())
 
         # Tool goal: the hand goal composed with the inverse of the fixed hand frame in the tool frame.
         tool_goal_r = goal_r * in_tool_r.inv()
@@ -70,37 +85,36 @@ class ScriptedReceiver:
         dr = (tool_r.inv() * tool_goal_r).as_euler("xyz")
         arm = torch.as_tensor(np.concatenate([dp / translation_step, dr / rotation_step], axis=1), device=obs.device)
         arm = (self.gain * arm.float()).clamp(-1.0, 1.0)
-        arm[(self.phase == CLOSE) | (self.phase == SETTLE)] = 0.0  # hold still while the fingers close
-        arm[self.phase == CARRY] *= self.carry_speed
-        preshape = torch.tensor(self.preshape, device=obs.device)
-        preshaping = (self.phase < CLOSE).unsqueeze(1) & (obs[:, 14:17] < preshape)
-        close = ((self.phase >= CLOSE).unsqueeze(1) | preshaping).float()
+        phase = torch.as_tensor(phase, device=obs.device)
+        arm[phase == CLOSE] = 0.0  # hold still while the fingers close
+        arm[phase == CARRY] *= self.carry_speed
+        preshaping = (phase == APPROACH).unsqueeze(1) & (obs[:, 14:17] < torch.tensor(self.preshape, device=obs.device))
+        close = ((phase != APPROACH).unsqueeze(1) | preshaping).float()
         return torch.cat([arm, close], dim=1)
 
-    def _hand_goal(self, hand_p: np.ndarray, grasp_p: np.ndarray, grasp_r: Rotation, target: np.ndarray) -> tuple:
-        """Hand frame goal per phase: pre-grasp (behind the grasp frame along its x, the palm normal),
-        the grasp frame, or, carrying, where the grasp frame reaches the target (the object may sit off
-        the hand frame after the giver let go)."""
-        phase = self.phase.cpu().numpy()
+    def _phase(self, hand_in_grasp: np.ndarray, misalignment: np.ndarray, synergies: np.ndarray) -> np.ndarray:
+        """APPROACH, CLOSE or CARRY per world, from the hand frame in the grasp frame, its misalignment (in
+        tolerances) and the synergy means."""
+        phase = np.full(len(synergies), APPROACH)
+        off_grasp_point = np.linalg.norm(hand_in_grasp - [-self.grasp_standoff, 0.0, 0.0], axis=1)
+        ready = (off_grasp_point < self.close_tolerance) & (misalignment <= 1.0)
+        phase[ready | (synergies[:, 0] > self.closing_flexion)] = CLOSE
+        phase[(synergies[:, 0] >= self.closed_flexion) & (synergies[:, 1] >= self.settled_flexion)] = CARRY
+        return phase
+
+    def _hand_goal(self, phase: np.ndarray, depth: np.ndarray, hand_p: np.ndarray, grasp_p: np.ndarray,
+                   grasp_r: Rotation, target: np.ndarray) -> tuple:  # fmt: skip
+        """Hand frame goal: on the grasp frame's x axis (the palm normal) with its orientation, from the
+        pre-grasp point (depth 0) to the grasp point (depth 1); carrying, where the grasp frame reaches the
+        target (the object may sit off the hand frame after the giver let go)."""
         normal = grasp_r.apply([1.0, 0.0, 0.0])
-        goal_p = grasp_p - self.pre_grasp_distance * normal
+        behind = self.grasp_standoff + (1.0 - depth) * (self.pre_grasp_distance - self.grasp_standoff)
+        goal_p = grasp_p - behind[:, None] * normal
         goal_q = grasp_r.as_quat()
-        at_grasp = phase >= MOVE_IN
-        goal_p[at_grasp] = (grasp_p - self.grasp_standoff * normal)[at_grasp]
         carry = phase == CARRY
         goal_p[carry] = target[carry, :3] + (hand_p - grasp_p)[carry]
         goal_q[carry] = target[carry, 3:]
         return goal_p, Rotation.from_quat(goal_q)
-
-    def _advance(self, error_p: torch.Tensor, error_r: torch.Tensor, flexion: torch.Tensor) -> None:
-        self.timer += 1
-        phase = self.phase
-        aligned = (error_p < self.position_tolerance) & (error_r < self.rotation_tolerance)
-        step = ((phase == APPROACH) & aligned) | ((phase == MOVE_IN) & (error_p < self.move_in_tolerance))
-        step |= (phase == CLOSE) & ((flexion >= self.closed_flexion) | (self.timer >= self.close_max_steps))
-        step |= (phase == SETTLE) & (self.timer >= self.settle_steps)
-        self.phase = torch.where(step, phase + 1, phase).clamp(max=CARRY)
-        self.timer[step] = 0
 
 
 def _pose_from_obs(obs: torch.Tensor) -> tuple:
@@ -110,8 +124,7 @@ def _pose_from_obs(obs: torch.Tensor) -> tuple:
 
 
 class ScriptedPolicy:
-    """The scripted receiver bound to one env: ``policy(obs)`` gives actions from the policy observations,
-    ``restart(dones)`` sends the worlds that just ended back to the approach phase."""
+    """The scripted receiver bound to one env: ``policy(obs)`` gives actions from the policy observations."""
 
     def __init__(self, env, controller: ScriptedReceiver | None = None):
         self.controller = controller or ScriptedReceiver()
@@ -120,14 +133,9 @@ class ScriptedPolicy:
         self._hand_in_tool = _relative(views["tool"][0], views["hand"][0])
         self._target = views["target"]
         self._steps = {"translation_step": task.tool_translation_step, "rotation_step": task.tool_rotation_step}
-        self.controller.reset(env.num_envs, env.device)
 
     def __call__(self, obs: torch.Tensor) -> torch.Tensor:
         return self.controller.act(obs, self._hand_in_tool, self._target, **self._steps)
-
-    def restart(self, dones: torch.Tensor) -> None:
-        self.controller.phase[dones > 0] = APPROACH
-        self.controller.timer[dones > 0] = 0
 
 
 def run_scripted(env, controller: ScriptedReceiver | None = None, on_step=None) -> dict[str, float]:
@@ -153,7 +161,6 @@ def run_scripted(env, controller: ScriptedReceiver | None = None, on_step=None) 
         grasped |= pending & ((outcome & ek.OUTCOME_GRASPED) != 0)
         ended = pending & (dones > 0)
         first[ended] = outcome[ended]
-        policy.restart(dones)
     rates = {
         "success": (first & ek.OUTCOME_SUCCESS) != 0,
         "grasp": grasped,

@@ -1,12 +1,57 @@
-"""The scripted receiver hands the prism over, and the giver lets go only after the grasp."""
+"""The scripted receiver: its phases from the observation alone, and it hands the prism over while the giver
+lets go only after the grasp."""
 
 from __future__ import annotations
+
+import math
 
 import torch
 
 from ._helpers import env_cfg
 
 WORLDS = 32
+STEPS = {"translation_step": 0.02, "rotation_step": math.radians(8.5)}
+HAND_IS_TOOL = torch.tensor([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])  # hand frame in the tool frame (p, q xyzw)
+
+
+def _obs(hand_x: float, roll: float, synergies: tuple[float, float, float]) -> list[float]:
+    """Policy observations with the grasp frame at the origin (identity, its palm normal along +x) and the
+    hand (= tool) frame at ``hand_x`` on that normal, rolled by ``roll`` about it; quaternions wxyz."""
+    hand_q = [math.cos(roll / 2), math.sin(roll / 2), 0.0, 0.0]
+    return [hand_x, 0.0, 0.0, *hand_q, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, *synergies]
+
+
+def test_scripted_receiver_reads_its_phase_from_the_observation():
+    from handover.scripted import ScriptedReceiver
+
+    receiver = ScriptedReceiver()
+    preshape, closing, closed, settled = (1.0, 0.8, 0.8), (1.2, 1.0, 0.7), (1.5, 1.3, 1.0), (1.5, 1.5, 1.0)
+    obs = torch.tensor([
+        _obs(-0.08, 0.0, preshape),    # aligned at the pre-grasp point: move in at full speed
+        _obs(-0.045, 0.25, preshape),  # 2.5 tolerances off: the goal is halfway back, so only turn
+        _obs(-0.01, 0.45, preshape),   # at the grasp point but 4.5 tolerances off: back to the pre-grasp point
+        _obs(-0.01, 0.0, preshape),    # at the grasp point, aligned: close, arm still
+        _obs(-0.04, 0.0, closing),     # fingers closing, the object moved off: go on closing, arm still
+        _obs(-0.01, 0.0, closed),      # closed, the giver not yet let go (second synergy short): wait
+        _obs(-0.01, 0.0, settled),     # closed and settled: carry, slowly
+    ])  # fmt: skip
+    target = torch.tensor([[0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]]).expand(len(obs), -1)  # 10 cm above
+    actions = receiver.act(obs, HAND_IS_TOOL, target, **STEPS)
+
+    arm, fingers = actions[:, :6], actions[:, 6:]
+    x, roll, z = torch.eye(6)[0], torch.eye(6)[3], torch.eye(6)[2]
+    torch.testing.assert_close(arm[0], x)  # 7 cm to go at a gain of 0.8: clipped to a full step
+    torch.testing.assert_close(fingers[0], torch.zeros(3))  # at the preshape already
+    torch.testing.assert_close(arm[1, :3], torch.zeros(3))
+    assert arm[1, 3] < -0.9 and arm[1, 4:].abs().max() < 1e-6
+    torch.testing.assert_close(arm[2], -x - roll)
+    for still in (3, 4, 5):
+        torch.testing.assert_close(arm[still], torch.zeros(6))
+        torch.testing.assert_close(fingers[still], torch.ones(3))
+    torch.testing.assert_close(arm[6], receiver.carry_speed * z)
+    torch.testing.assert_close(fingers[6], torch.ones(3))
+    # No memory: the same observations in another order and again give the same actions.
+    torch.testing.assert_close(receiver.act(obs.flip(0), HAND_IS_TOOL, target, **STEPS), actions.flip(0))
 
 
 def test_scripted_receiver_hands_the_prism_over():
