@@ -10,6 +10,7 @@ defaults:
   - obs_noise: none
   - task: default
   - agent: default
+  - scripted: default
   - _self_
 
 seed: 1000            # a seed no run trains with: the giver pose bank (drawn from the seed) is held out

@@ -1,4 +1,4 @@
-# python -m handover.imitate [rounds=1] [steps_per_round=550] [num_envs=...]: imitation of the scripted
+# python -m handover.imitate [rounds=3] [steps_per_round=550] [num_envs=...]: imitation of the scripted
 # receiver (behaviour cloning; DAgger with rounds > 1), a warm start for PPO. Writes imitation.pt and
 # imitation.json into the run dir (handover/imitate.py, docs/training.md "Warm start").
 defaults:
@@ -11,12 +11,14 @@ defaults:
   - curriculum: none
   - task: default
   - agent: default
+  - scripted: default
   - _self_
 
 seed: 0
 num_envs: null          # worlds; null = the sim preset's (sim.num_envs)
-rounds: 1               # round 0: the scripted receiver acts; later rounds (DAgger): the actor fitted so far.
-                        # More than 1 did worse on the prism (docs/benchmarks.md, "Imitating the scripted receiver")
+rounds: 3               # round 0: the scripted receiver acts; later rounds (DAgger): the actor fitted so far
+                        # acts, the scripted receiver labels. 1 (behaviour cloning): 71 %, 3: 91 % total success
+                        # on the prism (docs/benchmarks.md, "DAgger of the stateless scripted receiver")
 steps_per_round: 550    # policy steps per world and round (two 275-step episodes)
 fit_steps: 2000         # Adam steps on random mini-batches of all samples so far, after each round, per model
 mini_batch_size: 4096

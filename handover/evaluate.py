@@ -52,11 +52,11 @@ def _checkpoint_policy(cfg: DictConfig, env, device: str):
     return lambda obs: policy(obs.to(device)).to(env.device)  # MLPModel: the mean unless asked to sample
 
 
-def _scripted_policy(env):
-    """The scripted receiver as a policy of the observations."""
-    from handover.scripted import ScriptedPolicy
+def _scripted_policy(cfg: DictConfig, env):
+    """The scripted receiver of ``cfg.scripted`` as a policy of the observations."""
+    from handover.scripted import ScriptedPolicy, receiver_from_config
 
-    policy = ScriptedPolicy(env)
+    policy = ScriptedPolicy(env, receiver_from_config(cfg))
     return lambda obs: policy(obs["policy"])
 
 
@@ -102,7 +102,7 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     torch.manual_seed(cfg.seed)
     env = make_env(cfg)
     device = cfg.device or str(env.device)
-    act = _scripted_policy(env) if cfg.policy == "scripted" else _checkpoint_policy(cfg, env, device)
+    act = _scripted_policy(cfg, env) if cfg.policy == "scripted" else _checkpoint_policy(cfg, env, device)
 
     scene = env.scene
     bodies, views = scene.torch_views(), env.task_views()

@@ -1,13 +1,13 @@
-"""Warm-start the receiver from the scripted one: ``python -m handover.imitate [rounds=1] [steps_per_round=550]``.
+"""Warm-start the receiver from the scripted one: ``python -m handover.imitate [rounds=3] [steps_per_round=550]``.
 
 Behaviour cloning of the scripted receiver (:mod:`handover.scripted`), with optional DAgger rounds (Ross,
 Gordon and Bagnell, 2011). Every round resets all worlds and runs ``steps_per_round`` policy steps. In
 round 0 the expert acts; in every later round the actor fitted so far acts, sampling its Gaussian (std
 ``agent.actor.distribution_cfg.init_std``, the noise PPO starts with), while the expert runs alongside
-on the same observations and labels every state the actor reaches with its own action. The expert's
-phases follow what it observes, but two of them end on a timer (closing, settling), so off its own path
-its labels can be wrong: on the prism, later rounds made the imitation worse (docs/benchmarks.md), and
-the default is one round. After each round:
+on the same observations and labels every state the actor reaches with its own action. The expert keeps
+no state (its phase is read from the observation), so its label of a state does not depend on who led
+there; three rounds took the imitation on the prism from 71 % to 91 % total success on the CPU
+(docs/benchmarks.md), and three is the default. After each round:
 
 - the actor's and critic's observation normalisers take in the round's observations;
 - the actor's mean is fitted to every label so far (mean squared error, ``fit_steps`` Adam steps);
@@ -141,7 +141,7 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     """The rounds of the module doc; writes ``imitation.pt`` and ``imitation.json``, returns the summary."""
     from handover.evaluate import write_new
     from handover.runner import acting_runner, seed_everything, settle_sim
-    from handover.scripted import ScriptedPolicy
+    from handover.scripted import ScriptedPolicy, receiver_from_config
     from handover.task import make_env
 
     for key in ("rounds", "steps_per_round", "fit_steps", "mini_batch_size"):
@@ -156,7 +156,7 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     device = cfg.device or str(env.device)
     runner = acting_runner(cfg.agent, env, device)
     actor, critic = runner.alg.get_policy(), runner.alg._raw_critic
-    expert = ScriptedPolicy(env)
+    expert = ScriptedPolicy(env, receiver_from_config(cfg))
     generator = torch.Generator().manual_seed(int(cfg.seed))
     gamma = float(cfg.agent.algorithm.gamma)
     fitting = {"steps": int(cfg.fit_steps), "mini_batch_size": int(cfg.mini_batch_size),

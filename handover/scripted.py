@@ -5,8 +5,8 @@ two constants of the env (the hand frame in the tool frame, the target), and per
 hand frame towards a pre-grasp pose behind the grasp frame along the palm normal with the grasp
 frame's orientation and, the better aligned, the closer to the grasp point; there closes the three
 synergies, then carries the object to the target while squeezing. It prints the outcome rates of
-each world's first episode. Overrides are Hydra overrides of ``conf/train.yaml`` (``object=cylinder``,
-``perturbation=moving_giver``, ``task.bank_size=512``).
+each world's first episode. Overrides are Hydra overrides of ``conf/imitate.yaml``, where it is the expert
+(``object=cylinder``, ``perturbation=moving_giver``, ``task.bank_size=512``, ``scripted.carry_speed=0.3``).
 """
 
 from __future__ import annotations
@@ -16,14 +16,18 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
+from omegaconf import DictConfig
 from scipy.spatial.transform import Rotation
+
+from handover.sim.config import node_to
 
 APPROACH, CLOSE, CARRY = range(3)
 
 
 @dataclass(kw_only=True)
 class ScriptedReceiver:
-    """Gains and thresholds of the scripted controller (metres, radians; flexions are synergy means [rad]).
+    """Gains and thresholds of the scripted controller (metres, radians; flexions are synergy means [rad]);
+    Hydra group ``scripted`` (conf/scripted/default.yaml mirrors the defaults).
 
     It keeps no state: every step its phase is read from the observation alone. So an actor can imitate it
     exactly, and it labels any state (DAgger's) with the action of that state's phase. An earlier version
@@ -43,7 +47,7 @@ class ScriptedReceiver:
     funnel_width: float = 3.0
     """Misalignment, in tolerances beyond one (the larger of the two ratios), over which the hand's goal
     slides from the grasp point back to the pre-grasp point: "align, then move in" without a switch that
-    flips back and forth (1.0 handed over 3 % fewer)."""
+    flips back and forth (64 worlds: width 1 handed over 82.8 %, 2 85.9 %)."""
     close_tolerance: float = 0.006
     """Hand frame this close to its grasp point [m], and aligned: the fingers close, the arm holds still."""
     closing_flexion: float = 1.1
@@ -54,13 +58,25 @@ class ScriptedReceiver:
     settled_flexion: float = 1.45
     """Second synergy at this, the first closed: carry. The second synergy goes on closing for about 30
     steps after the first is stopped by the object, the observable clock by which the giver's hand has
-    let go (it opens at 2 rad/s from the grasp; carrying at once dropped 10 % more)."""
+    let go (it opens at 2 rad/s from the grasp; the timer version carrying at once handed over 76.6 %
+    instead of 85.9 %)."""
     gain: float = 0.8
     """Fraction of the remaining pose error commanded per step."""
-    carry_speed: float = 0.3
-    """Action limit while carrying (of the full 0.02 m / 8.5 deg per step)."""
+    carry_speed: float = 0.2
+    """Action limit while carrying (of the full 0.02 m / 8.5 deg per step): 0.37 m/s along an axis, under
+    the 0.5 m/s at which an object pulled through the giver's fingers counts as interpenetration
+    (docs/evaluation.md). At 0.3 a quarter of the evaluated handovers were indeterminations."""
     preshape: tuple[float, float, float] = (1.0, 0.8, 0.8)
     """Synergy means [rad] the hand curls to while approaching: the fingers stay clear of the object."""
+
+    def __post_init__(self) -> None:
+        positive = ("pre_grasp_distance", "position_tolerance", "rotation_tolerance", "funnel_width",
+                    "close_tolerance", "gain", "carry_speed")  # fmt: skip
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ValueError(f"scripted.{name}={getattr(self, name)!r} must be > 0")
+        if len(self.preshape) != 3:
+            raise ValueError(f"scripted.preshape={list(self.preshape)} must hold 3 synergy means")
 
     def act(self, obs: torch.Tensor, hand_in_tool: torch.Tensor, target: torch.Tensor, *, translation_step: float,
             rotation_step: float) -> torch.Tensor:  # fmt: skip
@@ -115,6 +131,11 @@ class ScriptedReceiver:
         goal_p[carry] = target[carry, :3] + (hand_p - grasp_p)[carry]
         goal_q[carry] = target[carry, 3:]
         return goal_p, Rotation.from_quat(goal_q)
+
+
+def receiver_from_config(cfg: DictConfig) -> ScriptedReceiver:
+    """The scripted receiver of a composed config's ``scripted`` group (unknown keys refused by name)."""
+    return node_to(ScriptedReceiver, cfg.scripted)
 
 
 def _pose_from_obs(obs: torch.Tensor) -> tuple:
@@ -186,13 +207,13 @@ def main(argv: list[str] | None = None) -> None:
     from handover.sim.config import compose_config
     from handover.task import make_env
 
-    cfg = compose_config(sys.argv[1:] if argv is None else argv)
+    cfg = compose_config(sys.argv[1:] if argv is None else argv, "imitate")  # the expert's config
     if str(cfg.sim.device).startswith("cuda") and not wp.is_cuda_available():
         cfg.sim.device = "cpu"
     if cfg.num_envs is not None:
         cfg.sim.num_envs = cfg.num_envs
     env = make_env(cfg)
-    rates = run_scripted(env)
+    rates = run_scripted(env, receiver_from_config(cfg))
     print(f"scripted receiver, {env.num_envs} worlds, object={cfg.object.name}, perturbation={cfg.perturbation.name}")
     for name, rate in rates.items():
         print(f"  {name:>10}: {100 * rate:5.1f} %")

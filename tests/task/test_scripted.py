@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 
+import pytest
 import torch
 
 from ._helpers import env_cfg
@@ -92,3 +93,30 @@ def test_scripted_receiver_hands_the_prism_over():
     # A random policy never completes a handover (the grasp alone needs the thumb and a finger on the
     # object). Measured (seed 0, CPU): success 31/32, grasp 32/32; 86 % over 64 worlds (docs/task.md).
     assert rates["success"] >= 0.5 and rates["grasp"] >= 0.8
+
+
+@pytest.mark.parametrize("config_name", ["imitate", "evaluate"])
+def test_scripted_group_mirrors_the_receiver(config_name):
+    from handover.scripted import ScriptedReceiver, receiver_from_config
+    from handover.sim.config import compose_config
+
+    assert receiver_from_config(compose_config([], config_name)) == ScriptedReceiver()
+    changed = receiver_from_config(compose_config(["scripted.carry_speed=0.3"], config_name))
+    assert changed == ScriptedReceiver(carry_speed=0.3)
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ("+scripted.speed=1", r"unknown ScriptedReceiver keys \['speed'\]; allowed: \['carry_speed'"),
+        ("scripted.funnel_width=0", r"scripted.funnel_width=0 must be > 0"),
+        ("scripted.carry_speed=-0.2", r"scripted.carry_speed=-0.2 must be > 0"),
+        ("scripted.preshape=[1.0,0.8]", r"scripted.preshape=\[1.0, 0.8\] must hold 3 synergy means"),
+    ],
+)
+def test_bad_scripted_config_fails_clearly(override, message):
+    from handover.scripted import receiver_from_config
+    from handover.sim.config import compose_config
+
+    with pytest.raises(ValueError, match=message):
+        receiver_from_config(compose_config([override], "imitate"))
