@@ -17,7 +17,7 @@ defaults:
 seed: 0
 num_envs: null          # worlds; null = the sim preset's (sim.num_envs)
 rounds: 3               # round 0: the scripted receiver acts; later rounds (DAgger): the actor fitted so far
-                        # acts, the scripted receiver labels. 1 (behaviour cloning): 71 %, 3: 91 % total success
+                        # acts, the scripted receiver labels. 1 (behaviour cloning): 71 %, 3: 93 % total success
                         # on the prism (docs/benchmarks.md, "DAgger of the stateless scripted receiver")
 steps_per_round: 550    # policy steps per world and round (two 275-step episodes)
 fit_steps: 2000         # Adam steps on random mini-batches of all samples so far, after each round, per model

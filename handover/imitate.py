@@ -6,8 +6,8 @@ round 0 the expert acts; in every later round the actor fitted so far acts, samp
 ``agent.actor.distribution_cfg.init_std``, the noise PPO starts with), while the expert runs alongside
 on the same observations and labels every state the actor reaches with its own action. The expert keeps
 no state (its phase is read from the observation), so its label of a state does not depend on who led
-there; three rounds took the imitation on the prism from 71 % to 91 % total success on the CPU
-(docs/benchmarks.md), and three is the default. After each round:
+there; on the prism three rounds give 92.7 % total success on the CPU, behaviour cloning (one round)
+about 71 % (docs/benchmarks.md), and three is the default. After each round:
 
 - the actor's and critic's observation normalisers take in the round's observations;
 - the actor's mean is fitted to every label so far (mean squared error, ``fit_steps`` Adam steps);

@@ -47,7 +47,7 @@ class ScriptedReceiver:
     funnel_width: float = 3.0
     """Misalignment, in tolerances beyond one (the larger of the two ratios), over which the hand's goal
     slides from the grasp point back to the pre-grasp point: "align, then move in" without a switch that
-    flips back and forth (64 worlds: width 1 handed over 82.8 %, 2 85.9 %)."""
+    flips back and forth (width 1 handed over 82.8 % and 2 85.9 % of 64 worlds, 3 92.2 % of 128)."""
     close_tolerance: float = 0.006
     """Hand frame this close to its grasp point [m], and aligned: the fingers close, the arm holds still."""
     closing_flexion: float = 1.1

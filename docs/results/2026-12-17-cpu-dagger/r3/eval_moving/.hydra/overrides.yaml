@@ -1,0 +1,4 @@
+- sim=cpu
+- checkpoint=/tmp/ana/res3/r3/imitation.pt
+- episodes=96
+- perturbation=moving_giver

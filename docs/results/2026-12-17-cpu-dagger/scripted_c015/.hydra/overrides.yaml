@@ -1,0 +1,3 @@
+- sim=cpu
+- episodes=96
+- policy=scripted
