@@ -1,0 +1,3 @@
+- sim=cpu
+- num_envs=64
+- object=cylinder
