@@ -15,7 +15,9 @@ defaults:
   - _self_
 
 seed: 0
-num_envs: null          # worlds; null = the sim preset's (sim.num_envs)
+num_envs: null          # worlds (per object); null = the sim preset's (sim.num_envs)
+objects: []             # conf/object presets imitated together, one env each, by one actor (e.g. [prism,cylinder]);
+                        # empty: the `object` group alone
 rounds: 3               # round 0: the scripted receiver acts; later rounds (DAgger): the actor fitted so far
                         # acts, the scripted receiver labels. 1 (behaviour cloning): 71 %, 3: 93 % total success
                         # on the prism (docs/benchmarks.md, "DAgger of the stateless scripted receiver")

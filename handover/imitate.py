@@ -15,6 +15,10 @@ about 71 % (docs/benchmarks.md), and three is the default. After each round:
   every round so far; an episode still running at the round's end has no return and is left out, and a
   time-out counts as an end (PPO bootstraps it; close enough for a start).
 
+With ``objects=[prism,cylinder,...]`` every round runs one env of ``num_envs`` worlds per object (each
+labelled by its own expert) and one actor is fitted to all their samples; it sees no object identity, so
+it must find actions that serve every object from the 17 observations alone.
+
 The run dir (Hydra's) gets ``imitation.pt``, an RSL-RL checkpoint from before any PPO iteration, and
 ``imitation.json`` (per round: who acted, samples, the rates of the episodes that ended in it, the fit
 losses). ``python -m handover.evaluate checkpoint=<imitation.pt>`` evaluates the actor's mean;
@@ -26,6 +30,7 @@ Nothing existing is overwritten.
 
 from __future__ import annotations
 
+import copy
 import json
 import logging
 from dataclasses import dataclass
@@ -115,6 +120,32 @@ def collect(env, expert, actor, steps: int, gamma: float) -> Rollout:
                    returns=returns.flatten(), finished=finished.flatten(), rates=rates)  # fmt: skip
 
 
+def merged(rollouts: list[Rollout]) -> Rollout:
+    """The rollouts of several envs as one; its rates over all their episodes together."""
+    episodes = sum(r.rates["episodes"] for r in rollouts)
+    rates = {name: sum(r.rates[name] * r.rates["episodes"] for r in rollouts) / max(episodes, 1)
+             for name in rollouts[0].rates if name != "episodes"}  # fmt: skip
+    fields = ("obs", "labels", "returns", "finished")
+    joined = {name: torch.cat([getattr(r, name) for r in rollouts]) for name in fields}
+    return Rollout(**joined, rates={**rates, "episodes": episodes})
+
+
+def object_configs(cfg: DictConfig) -> dict[str, DictConfig]:
+    """Per object of ``cfg.objects`` (conf/object presets), ``cfg`` with that ``object`` group; ``cfg``
+    itself under its own object when the list is empty."""
+    from handover.sim.config import group_preset
+
+    if not cfg.objects:
+        return {cfg.object.name: cfg}
+    if len(set(cfg.objects)) < len(cfg.objects):
+        raise ValueError(f"objects={list(cfg.objects)} names an object twice")
+    configs = {}
+    for name in cfg.objects:
+        configs[name] = copy.deepcopy(cfg)
+        configs[name].object = group_preset("object", name)
+    return configs
+
+
 def fit(model: torch.nn.Module, obs: TensorDict, targets: torch.Tensor, *, steps: int, mini_batch_size: int,
         learning_rate: float, generator: torch.Generator) -> float:  # fmt: skip
     """Fit ``model(obs)`` (the actor's mean or the critic's value) to ``targets`` by mean squared error:
@@ -152,11 +183,13 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
         raise FileExistsError(f"{run_dir} already holds {', '.join(existing)}; imitate into a new directory")
     settle_sim(cfg)
     seed_everything(cfg.seed)
-    env = make_env(cfg)
+    envs = {name: make_env(object_cfg) for name, object_cfg in object_configs(cfg).items()}
+    env = next(iter(envs.values()))  # all objects share observations and actions: one actor for all
     device = cfg.device or str(env.device)
     runner = acting_runner(cfg.agent, env, device)
     actor, critic = runner.alg.get_policy(), runner.alg._raw_critic
-    expert = ScriptedPolicy(env, receiver_from_config(cfg))
+    receiver = receiver_from_config(cfg)
+    experts = {name: ScriptedPolicy(object_env, receiver) for name, object_env in envs.items()}
     generator = torch.Generator().manual_seed(int(cfg.seed))
     gamma = float(cfg.agent.algorithm.gamma)
     fitting = {"steps": int(cfg.fit_steps), "mini_batch_size": int(cfg.mini_batch_size),
@@ -164,7 +197,9 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     rollouts, rounds = [], []
     for k in range(int(cfg.rounds)):
         actor.eval()
-        rollout = collect(env, expert, None if k == 0 else actor, int(cfg.steps_per_round), gamma)
+        by_object = {name: collect(envs[name], experts[name], None if k == 0 else actor, int(cfg.steps_per_round),
+                                   gamma) for name in envs}  # fmt: skip
+        rollout = merged(list(by_object.values()))
         rollouts.append(rollout)
         actor.train()
         critic.train()
@@ -176,14 +211,16 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
         actor_loss = fit(actor, obs, torch.cat([r.labels for r in rollouts]), **fitting)
         critic_loss = fit(critic, obs[finished], returns[finished], **fitting) if finished.any() else None
         rounds.append({"round": k, "acting": "scripted" if k == 0 else "actor", "samples": len(rollout.labels),
-                       **rollout.rates, "actor_loss": actor_loss, "critic_loss": critic_loss})  # fmt: skip
-        log.info("round %d (%s acting): %d samples, success %.3f drop %.3f of %d episodes; loss actor %.4g "
-                 "critic %s", k, rounds[-1]["acting"], len(rollout.labels), rollout.rates["success"],
-                 rollout.rates["drop"], rollout.rates["episodes"], actor_loss, critic_loss)  # fmt: skip
+                       **rollout.rates, "by_object": {name: r.rates for name, r in by_object.items()},
+                       "actor_loss": actor_loss, "critic_loss": critic_loss})  # fmt: skip
+        for name, part in by_object.items():
+            log.info("round %d (%s acting), %s: success %.3f drop %.3f of %d episodes", k, rounds[-1]["acting"],
+                     name, part.rates["success"], part.rates["drop"], part.rates["episodes"])  # fmt: skip
+        log.info("round %d: %d samples; loss actor %.4g critic %s", k, len(rollout.labels), actor_loss, critic_loss)
     run_dir.mkdir(parents=True, exist_ok=True)
     runner.save(str(run_dir / "imitation.pt"))
     summary = {"rounds": rounds, "gamma": gamma, "init_std": float(cfg.agent.actor.distribution_cfg.init_std),
-               "worlds": env.num_envs, "steps_per_round": int(cfg.steps_per_round)}  # fmt: skip
+               "worlds": env.num_envs, "objects": list(envs), "steps_per_round": int(cfg.steps_per_round)}  # fmt: skip
     write_new(run_dir / "imitation.json", json.dumps(summary, indent=2))
     return summary
 

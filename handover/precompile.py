@@ -23,10 +23,10 @@ import sys
 import time
 from pathlib import Path
 
-from handover.sim.config import CONF_DIR, compose_config
+from handover.sim.config import compose_config, group_choices
 
 FORMATS = ("cubin", "ptx")
-OBJECTS = sorted(path.stem for path in (CONF_DIR / "object").glob("*.yaml"))
+OBJECTS = group_choices("object")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -40,6 +40,10 @@ class ScriptedReceiver:
     grasp_standoff: float = 0.01
     """How far short of the grasp frame, along its x (the palm normal), the hand frame stops [m]: room for the
     fingers to close (1 cm past the grasp frame instead, most objects slipped out of the squeeze)."""
+    grasp_shift: float = 0.0
+    """How far along the object's long axis towards its centre (the grasp frame's y) the hand closes [m],
+    from the grasp frame. The grasp frame sits 0.175 m from the centre of every object (TASK.md §4), at
+    the very end of the 0.35 m ones, where the closing fingers often find too little to hold."""
     position_tolerance: float = 0.01
     """Offset [m] of the hand frame from the grasp frame's x axis that counts as aligned."""
     rotation_tolerance: float = 0.1
@@ -88,12 +92,14 @@ class ScriptedReceiver:
         in_tool_r = Rotation.from_quat(hand_in_tool[3:].cpu().numpy())
         hand_p, hand_r = tool_p + tool_r.apply(offset), tool_r * in_tool_r
 
-        hand_in_grasp = grasp_r.inv().apply(hand_p - grasp_p)
+        aim_p = grasp_p + grasp_r.apply([0.0, self.grasp_shift, 0.0])  # where the hand frame closes, on its x
+        hand_in_grasp = grasp_r.inv().apply(hand_p - aim_p)
         misalignment = np.maximum(np.linalg.norm(hand_in_grasp[:, 1:], axis=1) / self.position_tolerance,
                                   (grasp_r.inv() * hand_r).magnitude() / self.rotation_tolerance)  # fmt: skip
         phase = self._phase(hand_in_grasp, misalignment, synergies)
         depth = np.clip((1.0 + self.funnel_width - misalignment) / self.funnel_width, 0.0, 1.0)
-        goal_p, goal_r = self._hand_goal(phase, depth, hand_p, grasp_p, grasp_r, target.cpu().double().numpy())
+        goal_p, goal_r = self._hand_goal(phase, depth, hand_p, aim_p, grasp_p, grasp_r,
+                                         target.cpu().double().numpy())
 
         # Tool goal: the hand goal composed with the inverse of the fixed hand frame in the tool frame.
         tool_goal_r = goal_r * in_tool_r.inv()
@@ -118,14 +124,14 @@ class ScriptedReceiver:
         phase[(synergies[:, 0] >= self.closed_flexion) & (synergies[:, 1] >= self.settled_flexion)] = CARRY
         return phase
 
-    def _hand_goal(self, phase: np.ndarray, depth: np.ndarray, hand_p: np.ndarray, grasp_p: np.ndarray,
-                   grasp_r: Rotation, target: np.ndarray) -> tuple:  # fmt: skip
-        """Hand frame goal: on the grasp frame's x axis (the palm normal) with its orientation, from the
-        pre-grasp point (depth 0) to the grasp point (depth 1); carrying, where the grasp frame reaches the
-        target (the object may sit off the hand frame after the giver let go)."""
+    def _hand_goal(self, phase: np.ndarray, depth: np.ndarray, hand_p: np.ndarray, aim_p: np.ndarray,
+                   grasp_p: np.ndarray, grasp_r: Rotation, target: np.ndarray) -> tuple:  # fmt: skip
+        """Hand frame goal: on the x axis (the palm normal) through ``aim_p`` with the grasp frame's
+        orientation, from the pre-grasp point (depth 0) to the grasp point (depth 1); carrying, where the
+        grasp frame reaches the target (the object may sit off the hand frame after the giver let go)."""
         normal = grasp_r.apply([1.0, 0.0, 0.0])
         behind = self.grasp_standoff + (1.0 - depth) * (self.pre_grasp_distance - self.grasp_standoff)
-        goal_p = grasp_p - behind[:, None] * normal
+        goal_p = aim_p - behind[:, None] * normal
         goal_q = grasp_r.as_quat()
         carry = phase == CARRY
         goal_p[carry] = target[carry, :3] + (hand_p - grasp_p)[carry]

@@ -26,7 +26,7 @@ from hydra.utils import to_absolute_path
 from omegaconf import DictConfig, OmegaConf
 
 from handover import paper_results
-from handover.sim.config import CONF_DIR
+from handover.sim.config import group_preset
 
 log = logging.getLogger(__name__)
 
@@ -39,17 +39,6 @@ TABLES = (
 RUN_GROUPS = ("sim", "scene", "task", "agent", "reward")
 """Config groups an evaluation takes from the run it evaluates (what the checkpoint was trained with)."""
 COLUMNS = ("Succ.", "Ind.", "Total Succ.", "Fail")
-
-
-def _choices(group: str) -> list[str]:
-    return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
-
-
-def _group(group: str, name: str) -> DictConfig:
-    """The ``conf/<group>/<name>.yaml`` config; a name not there is refused with the allowed ones."""
-    if name not in _choices(group):
-        raise ValueError(f"{group} {name!r} is not one of {', '.join(_choices(group))}")
-    return OmegaConf.load(CONF_DIR / group / f"{name}.yaml")
 
 
 def load_run(run_dir: Path) -> DictConfig:
@@ -70,7 +59,7 @@ def cell_config(cfg: DictConfig, run_dir: Path, run: DictConfig, obj: str, pertu
     base = OmegaConf.masked_copy(cfg, [k for k in cfg if k not in ("runs", "objects", "perturbations")])
     cell = OmegaConf.merge(base, {group: run[group] for group in RUN_GROUPS})
     cell.sim.device = cfg.sim.device  # where this evaluation runs, not where the run trained
-    cell.object, cell.perturbation = _group("object", obj), _group("perturbation", perturbation)
+    cell.object, cell.perturbation = group_preset("object", obj), group_preset("perturbation", perturbation)
     cell.policy, cell.checkpoint = "checkpoint", str(run_dir)
     return cell
 

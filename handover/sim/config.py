@@ -141,6 +141,19 @@ def compose_config(overrides: Sequence[str] = (), config_name: str = "train") ->
         return compose(config_name, overrides=list(overrides))
 
 
+def group_choices(group: str) -> list[str]:
+    """The preset names of config group ``group`` (``conf/<group>/*.yaml``)."""
+    return sorted(path.stem for path in (CONF_DIR / group).glob("*.yaml"))
+
+
+def group_preset(group: str, name: str) -> DictConfig:
+    """The ``conf/<group>/<name>.yaml`` preset of a flat group (``object``, ``perturbation``); a name not
+    there is refused with the allowed ones."""
+    if name not in group_choices(group):
+        raise ValueError(f"{group} {name!r} is not one of {', '.join(group_choices(group))}")
+    return OmegaConf.load(CONF_DIR / group / f"{name}.yaml")
+
+
 def node_to(cls: type[T], node: DictConfig, **overrides: Any) -> T:
     """One composed config node (``cfg.sim``, ``cfg.scene``, ...) as its dataclass, with ``overrides``."""
     return from_dict(cls, {**OmegaConf.to_container(node, resolve=True), **overrides})

@@ -15,11 +15,12 @@ STEPS = {"translation_step": 0.02, "rotation_step": math.radians(8.5)}
 HAND_IS_TOOL = torch.tensor([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])  # hand frame in the tool frame (p, q xyzw)
 
 
-def _obs(hand_x: float, roll: float, synergies: tuple[float, float, float]) -> list[float]:
-    """Policy observations with the grasp frame at the origin (identity, its palm normal along +x) and the
-    hand (= tool) frame at ``hand_x`` on that normal, rolled by ``roll`` about it; quaternions wxyz."""
+def _obs(hand_x: float, roll: float, synergies: tuple[float, float, float], hand_y: float = 0.0) -> list[float]:
+    """Policy observations with the grasp frame at the origin (identity, its palm normal along +x, the object's
+    long axis towards its centre along +y) and the hand (= tool) frame at (``hand_x``, ``hand_y``, 0), rolled by
+    ``roll`` about x; quaternions wxyz."""
     hand_q = [math.cos(roll / 2), math.sin(roll / 2), 0.0, 0.0]
-    return [hand_x, 0.0, 0.0, *hand_q, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, *synergies]
+    return [hand_x, hand_y, 0.0, *hand_q, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, *synergies]
 
 
 def test_scripted_receiver_reads_its_phase_from_the_observation():
@@ -53,6 +54,24 @@ def test_scripted_receiver_reads_its_phase_from_the_observation():
     torch.testing.assert_close(fingers[6], torch.ones(3))
     # No memory: the same observations in another order and again give the same actions.
     torch.testing.assert_close(receiver.act(obs.flip(0), HAND_IS_TOOL, target, **STEPS), actions.flip(0))
+
+
+def test_grasp_shift_moves_where_the_hand_closes_but_not_what_is_carried():
+    from handover.scripted import ScriptedReceiver
+
+    receiver = ScriptedReceiver(grasp_shift=0.03)
+    preshape, settled = (1.0, 0.8, 0.8), (1.5, 1.5, 1.0)
+    obs = torch.tensor([
+        _obs(-0.01, 0.0, preshape, hand_y=0.03),  # at the shifted grasp point, aligned: close, arm still
+        _obs(-0.01, 0.0, preshape),               # at the grasp frame itself: 3 tolerances off the shifted axis
+        _obs(-0.01, 0.0, settled, hand_y=0.03),   # carrying: the grasp frame, not the hand's point, to the target
+    ])  # fmt: skip
+    target = torch.tensor([[0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]]).expand(len(obs), -1)
+    actions = receiver.act(obs, HAND_IS_TOOL, target, **STEPS)
+
+    torch.testing.assert_close(actions[0], torch.cat([torch.zeros(6), torch.ones(3)]))
+    assert actions[1, 1] > 0.5 and actions[1, 0] < 0  # towards the shifted axis, and back off along the normal
+    torch.testing.assert_close(actions[2, :6], receiver.carry_speed * torch.eye(6)[2])
 
 
 def test_scripted_receiver_hands_the_prism_over():

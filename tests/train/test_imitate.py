@@ -11,7 +11,7 @@ import torch
 from rsl_rl.models import MLPModel
 from tensordict import TensorDict
 
-from handover.imitate import discounted_returns, fit, run_imitation
+from handover.imitate import Rollout, discounted_returns, fit, merged, object_configs, run_imitation
 from handover.logging import read_metrics
 from handover.runner import acting_runner
 from handover.runner.checkpoints import read_checkpoint
@@ -75,6 +75,41 @@ def test_fit_brings_a_model_close_to_its_targets():
     assert torch.equal(model.distribution.std_param, std_before), "the fit must leave the action std alone"
 
 
+def rollout(samples: int, value: float, rates: dict) -> Rollout:
+    return Rollout(obs=TensorDict({"policy": torch.full((samples, 2), value)}, batch_size=[samples]),
+                   labels=torch.full((samples, 9), value), returns=torch.full((samples,), value),
+                   finished=torch.ones(samples, dtype=torch.bool), rates=rates)  # fmt: skip
+
+
+def test_merged_keeps_every_sample_and_weights_rates_by_episodes():
+    a = rollout(3, 1.0, {"success": 1.0, "drop": 0.0, "episodes": 1})
+    b = rollout(5, 2.0, {"success": 0.25, "drop": 0.5, "episodes": 4})
+    both = merged([a, b])
+    assert both.obs["policy"][:, 0].tolist() == [1.0] * 3 + [2.0] * 5
+    assert both.labels.shape == (8, 9) and both.returns.tolist() == [1.0] * 3 + [2.0] * 5
+    assert both.rates == {"success": pytest.approx(0.4), "drop": pytest.approx(0.4), "episodes": 5}
+
+
+def test_object_configs_swap_the_object_group_only():
+    cfg = compose_config(["objects=[cylinder,short_prism]", "num_envs=3"], "imitate")
+    configs = object_configs(cfg)
+    assert list(configs) == ["cylinder", "short_prism"]
+    for name, object_cfg in configs.items():
+        assert object_cfg.object == compose_config([f"object={name}"], "imitate").object
+        assert object_cfg.num_envs == 3 and object_cfg.scripted == cfg.scripted
+    assert cfg.object.name == "prism", "the caller's config is left alone"
+    assert list(object_configs(compose_config([], "imitate"))) == ["prism"]
+
+
+@pytest.mark.parametrize(("objects", "message"), [
+    ("[prism,sphere]", r"object 'sphere' is not one of cylinder, prism, short_cylinder, short_prism"),
+    ("[prism,prism]", r"objects=\['prism', 'prism'\] names an object twice"),
+])  # fmt: skip
+def test_object_configs_refuse_bad_lists(objects, message):
+    with pytest.raises(ValueError, match=message):
+        object_configs(compose_config([f"objects={objects}"], "imitate"))
+
+
 WORLDS, STEPS, EPISODE = 4, 45, 40
 INIT_STD = 0.2
 """The actor's std asked for (not the preset's, so the test sees that this one is saved and trained on)."""
@@ -125,6 +160,19 @@ def test_imitation_refuses_a_dir_that_holds_its_files(imitation_run):
     with pytest.raises(FileExistsError, match=r"already holds imitation\.pt, imitation\.json"):
         run_imitation(compose_config(SMALL, "imitate"), run_dir)
     assert {name: (run_dir / name).read_bytes() for name in before} == before
+
+
+@pytest.mark.slow
+def test_imitation_of_several_objects_fits_one_actor_to_all(tmp_path):
+    cfg = compose_config([*SMALL, "rounds=1", "objects=[prism,short_cylinder]"], "imitate")
+    summary = run_imitation(cfg, tmp_path / "run")
+    (first,) = summary["rounds"]
+    assert summary["objects"] == ["prism", "short_cylinder"]
+    assert first["samples"] == 2 * WORLDS * STEPS
+    assert set(first["by_object"]) == {"prism", "short_cylinder"}
+    assert first["episodes"] == sum(r["episodes"] for r in first["by_object"].values()) >= 2 * WORLDS
+    actor = read_checkpoint(tmp_path / "run" / "imitation.pt")["actor_state_dict"]
+    assert int(actor["obs_normalizer.count"]) == 2 * WORLDS * STEPS
 
 
 @pytest.mark.parametrize("key", ["rounds", "steps_per_round", "fit_steps", "mini_batch_size"])
