@@ -45,7 +45,8 @@ class ScriptedReceiver:
     from the grasp frame. The grasp frame sits 0.175 m from the centre of every object (TASK.md §4), at
     the very end of the 0.35 m ones, where the closing fingers often find too little to hold."""
     position_tolerance: float = 0.01
-    """Offset [m] of the hand frame from the grasp frame's x axis that counts as aligned."""
+    """Offset [m] of the hand frame from the axis it closes along (the grasp frame's x, moved by
+    ``grasp_shift``) that counts as aligned."""
     rotation_tolerance: float = 0.1
     """Angle [rad] between the hand and grasp frames that counts as aligned."""
     funnel_width: float = 3.0
