@@ -16,9 +16,8 @@ about 71 % (docs/benchmarks.md), and three is the default. After each round:
   time-out counts as an end (PPO bootstraps it; close enough for a start).
 
 With ``objects=[prism,cylinder,...]`` every round runs one env of ``num_envs`` worlds per object (each
-labelled by its own expert, with that object's ``scripted.grasp_shift``) and one actor is fitted to all
-their samples; it sees no object identity, so it must find actions that serve every object from the 17
-observations alone.
+labelled by its own expert) and one actor is fitted to all their samples; it sees no object identity, so
+it must find actions that serve every object from the 17 observations alone.
 
 The run dir (Hydra's) gets ``imitation.pt``, an RSL-RL checkpoint from before any PPO iteration, and
 ``imitation.json`` (per round: who acted, samples, the rates of the episodes that ended in it, the fit
@@ -184,13 +183,13 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
         raise FileExistsError(f"{run_dir} already holds {', '.join(existing)}; imitate into a new directory")
     settle_sim(cfg)
     seed_everything(cfg.seed)
-    configs = object_configs(cfg)
-    envs = {name: make_env(object_cfg) for name, object_cfg in configs.items()}
+    envs = {name: make_env(object_cfg) for name, object_cfg in object_configs(cfg).items()}
     env = next(iter(envs.values()))  # all objects share observations and actions: one actor for all
     device = cfg.device or str(env.device)
     runner = acting_runner(cfg.agent, env, device)
     actor, critic = runner.alg.get_policy(), runner.alg._raw_critic
-    experts = {name: ScriptedPolicy(envs[name], receiver_from_config(configs[name])) for name in envs}
+    receiver = receiver_from_config(cfg)
+    experts = {name: ScriptedPolicy(object_env, receiver) for name, object_env in envs.items()}
     generator = torch.Generator().manual_seed(int(cfg.seed))
     gamma = float(cfg.agent.algorithm.gamma)
     fitting = {"steps": int(cfg.fit_steps), "mini_batch_size": int(cfg.mini_batch_size),

@@ -19,7 +19,7 @@ import torch
 from omegaconf import DictConfig
 from scipy.spatial.transform import Rotation
 
-from handover.sim.config import group_choices, node_to
+from handover.sim.config import node_to
 
 APPROACH, CLOSE, CARRY = range(3)
 
@@ -43,8 +43,7 @@ class ScriptedReceiver:
     grasp_shift: float = 0.0
     """How far along the object's long axis towards its centre (the grasp frame's y) the hand closes [m],
     from the grasp frame. The grasp frame sits 0.175 m from the centre of every object (TASK.md §4), at
-    the very end of the 0.35 m ones, where the closing fingers often find too little to hold. The
-    ``scripted`` group gives one per object (:func:`receiver_from_config` picks the env's)."""
+    the very end of the 0.35 m ones, where the closing fingers often find too little to hold."""
     position_tolerance: float = 0.01
     """Offset [m] of the hand frame from the axis it closes along (the grasp frame's x, moved by
     ``grasp_shift``) that counts as aligned."""
@@ -142,20 +141,8 @@ class ScriptedReceiver:
 
 
 def receiver_from_config(cfg: DictConfig) -> ScriptedReceiver:
-    """The scripted receiver of a composed config's ``scripted`` group for its ``object`` (unknown keys
-    refused by name). ``scripted.grasp_shift`` is one number for every object or a mapping from object
-    presets to numbers, of which ``cfg.object.name``'s is taken."""
-    shift = cfg.scripted.grasp_shift
-    if isinstance(shift, DictConfig):
-        objects = group_choices("object")
-        unknown = sorted(set(shift) - set(objects))
-        if unknown:
-            raise ValueError(f"scripted.grasp_shift names {unknown}, which are not objects; allowed: {objects}")
-        if cfg.object.name not in shift:
-            raise ValueError(f"scripted.grasp_shift={dict(shift)} has no value for object={cfg.object.name}; "
-                             f"add scripted.grasp_shift.{cfg.object.name}=<metres> or give one number for all")
-        shift = shift[cfg.object.name]
-    return node_to(ScriptedReceiver, cfg.scripted, grasp_shift=shift)
+    """The scripted receiver of a composed config's ``scripted`` group (unknown keys refused by name)."""
+    return node_to(ScriptedReceiver, cfg.scripted)
 
 
 def _pose_from_obs(obs: torch.Tensor) -> tuple:

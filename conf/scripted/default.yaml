@@ -3,11 +3,7 @@
 # `handover.imitate` (the expert) and `handover.evaluate policy=scripted`, e.g. scripted.carry_speed=0.3.
 pre_grasp_distance: 0.08   # [m] behind the grasp frame along its x (the palm normal): the approach's far end
 grasp_standoff: 0.01       # [m] short of the grasp frame along its x: where the hand frame closes
-grasp_shift:               # [m] along the object axis towards its centre, from the grasp frame: where the hand closes;
-  prism: 0.0               # per object (scripted.grasp_shift.cylinder=0.02) or one number for all
-  short_prism: 0.02        # (scripted.grasp_shift=0.02); chosen on 192 worlds each (docs/task.md)
-  cylinder: 0.0
-  short_cylinder: 0.06
+grasp_shift: 0.0           # [m] along the object axis towards its centre, from the grasp frame: where the hand closes
 position_tolerance: 0.01   # [m] offset from the grasp frame's x axis that counts as aligned
 rotation_tolerance: 0.1    # [rad] hand to grasp frame angle that counts as aligned
 funnel_width: 3.0          # misalignment (in tolerances beyond one) over which the goal slides back to pre-grasp

@@ -125,28 +125,8 @@ def test_scripted_group_mirrors_the_receiver(config_name):
 
 
 @pytest.mark.parametrize(
-    ("overrides", "expected"),
-    [
-        (["object=short_cylinder"], 0.06),  # the preset's value for that object
-        (["object=prism"], 0.0),
-        (["object=cylinder", "scripted.grasp_shift.cylinder=0.03"], 0.03),  # one object's value changed
-        (["object=short_prism", "scripted.grasp_shift.cylinder=0.03"], 0.02),  # ... and no other's
-        (["object=short_cylinder", "scripted.grasp_shift=0.01"], 0.01),  # one number for every object
-    ],
-)
-def test_grasp_shift_is_taken_for_the_configured_object(overrides, expected):
-    from handover.scripted import receiver_from_config
-    from handover.sim.config import compose_config
-
-    assert receiver_from_config(compose_config(overrides, "imitate")).grasp_shift == expected
-
-
-@pytest.mark.parametrize(
     ("override", "message"),
     [
-        ("+scripted.grasp_shift.cube=0.02", r"scripted.grasp_shift names \['cube'\], which are not objects; "
-                                            r"allowed: \['cylinder', 'prism', 'short_cylinder', 'short_prism'\]"),
-        ("~scripted.grasp_shift.prism", r"has no value for object=prism; add scripted.grasp_shift.prism=<metres>"),
         ("+scripted.speed=1", r"unknown ScriptedReceiver keys \['speed'\]; allowed: \['carry_speed'"),
         ("scripted.funnel_width=0", r"scripted.funnel_width=0 must be > 0"),
         ("scripted.carry_speed=-0.2", r"scripted.carry_speed=-0.2 must be > 0"),

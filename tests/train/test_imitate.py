@@ -15,7 +15,6 @@ from handover.imitate import Rollout, discounted_returns, fit, merged, object_co
 from handover.logging import read_metrics
 from handover.runner import acting_runner
 from handover.runner.checkpoints import read_checkpoint
-from handover.scripted import receiver_from_config
 from handover.sim.config import compose_config
 from handover.task import make_env
 
@@ -98,10 +97,6 @@ def test_object_configs_swap_the_object_group_only():
     for name, object_cfg in configs.items():
         assert object_cfg.object == compose_config([f"object={name}"], "imitate").object
         assert object_cfg.num_envs == 3 and object_cfg.scripted == cfg.scripted
-    # so each object's expert closes where the scripted group says for that object
-    shifts = {name: receiver_from_config(object_cfg).grasp_shift for name, object_cfg in configs.items()}
-    assert shifts == {name: cfg.scripted.grasp_shift[name] for name in ("cylinder", "short_prism")}
-    assert shifts["cylinder"] != shifts["short_prism"]
     assert cfg.object.name == "prism", "the caller's config is left alone"
     assert list(object_configs(compose_config([], "imitate"))) == ["prism"]
 
