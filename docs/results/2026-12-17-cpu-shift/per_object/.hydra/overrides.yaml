@@ -1,0 +1,3 @@
+- sim=cpu
+- num_envs=32
+- objects=[prism,short_prism,cylinder,short_cylinder]

@@ -1,0 +1,5 @@
+- sim=cpu
+- episodes=96
+- checkpoint=/tmp/cpu/mix4_obj/imitation.pt
+- object=prism
+- perturbation=none

@@ -1,0 +1,4 @@
+- sim=cpu
+- episodes=96
+- checkpoint=/tmp/cpu/mix4_r5/imitation.pt
+- object=prism

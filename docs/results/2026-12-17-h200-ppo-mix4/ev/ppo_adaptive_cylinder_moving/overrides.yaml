@@ -1,0 +1,4 @@
+- episodes=1024
+- checkpoint=/tmp/runs/ppo_adaptive
+- object=cylinder
+- perturbation=moving_giver

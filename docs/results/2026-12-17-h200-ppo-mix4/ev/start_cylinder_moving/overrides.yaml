@@ -1,0 +1,4 @@
+- episodes=1024
+- checkpoint=docs/results/2026-12-17-cpu-mix4/imitation.pt
+- object=cylinder
+- perturbation=moving_giver

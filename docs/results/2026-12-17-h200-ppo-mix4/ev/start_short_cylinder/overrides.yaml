@@ -1,0 +1,3 @@
+- episodes=1024
+- checkpoint=docs/results/2026-12-17-cpu-mix4/imitation.pt
+- object=short_cylinder

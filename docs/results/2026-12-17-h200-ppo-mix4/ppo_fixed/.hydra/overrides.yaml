@@ -1,0 +1,8 @@
+- num_envs=8192
+- time_budget_s=140
+- save_interval=25
+- resume=docs/results/2026-12-17-cpu-mix4/imitation.pt
+- fixed_actor_normalizer=true
+- critic_warmup_iterations=10
+- agent.algorithm.learning_rate=1e-4
+- agent.algorithm.schedule=fixed
