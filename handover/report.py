@@ -8,9 +8,11 @@
 - ``distance_minimisation.png`` (Fig. 7) and ``distance_minimisation.json``, from every ``eval.mcap``
   in or below the given dirs (``handover.evaluate`` and ``handover.tables`` outputs): per reward type a
   row of three panels, global, translational and rotational d(hand frame, grasp frame) in that reward's
-  own distance, over the approach of the §9-successful episodes, from reset to the grasp (time
+  own distance, over the approach of the §9-successful episodes (``--approach-episodes grasped``: of
+  every episode that reached a grasp, for agents that hand little over), from reset to the grasp (time
   normalised to that span), mean with a 25-75 % band; the rotation panel gives the mean relative
-  reduction of the rotation distance, 1 - d_rot(last) / d_rot(reset) (paper: about 43 % for DQ).
+  reduction of the rotation distance, 1 - d_rot(last) / d_rot(reset) (paper: about 43 % for DQ). A reward
+  type without such episodes is left out of the figure (with a warning; ``episodes`` 0 in the JSON).
 
 Existing output files are never overwritten.
 """
@@ -19,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 from pathlib import Path
 
 import numpy as np
@@ -29,6 +32,10 @@ from handover.evaluation import DISTANCE_PARTS
 from handover.logging import metrics_files, read_metadata, read_metrics, read_tables
 
 GRID_POINTS = 200
+APPROACH_EPISODES = {"successful": ("success", "indetermination"), "grasped": None}
+"""Fig. 7's episodes: the §9 successes (the paper's), or every episode that reached a grasp (any outcome)."""
+
+log = logging.getLogger(__name__)
 
 
 DISTANCE_PANELS = ("global", "translation", "rotation")
@@ -97,18 +104,26 @@ def reward_figure(run_dirs: list[Path]):
 def episode_distances(eval_mcap: Path, frame: str = "hand",
                       outcomes=("success", "indetermination")) -> dict[tuple[int, int], np.ndarray]:  # fmt: skip
     """``{(world, episode): (steps, 4)}`` from reset on, in step order, of the ``eval.mcap``'s episodes with
-    one of ``outcomes`` (default: the §9 successes): columns total, translation, rotation of the ``frame``
-    distance (``hand``: d(hand, grasp); ``target``: d(grasp, target)) and ``grasped`` (0 / 1)."""
+    one of ``outcomes`` (default: the §9 successes; None: all): columns total, translation, rotation of the
+    ``frame`` distance (``hand``: d(hand, grasp); ``target``: d(grasp, target)) and ``grasped`` (0 / 1)."""
     tables = read_tables(eval_mcap)
     episodes, rows = tables["episodes"], tables.get("distances", {})
-    series: dict[tuple[int, int], list] = {(w, k): [] for w, k, outcome in zip(
-        episodes["world"], episodes["episode"], episodes["outcome"], strict=True) if outcome in outcomes}  # fmt: skip
+    listed = zip(episodes["world"], episodes["episode"], episodes["outcome"], strict=True)
+    series: dict[tuple[int, int], list] = {(w, k): [] for w, k, outcome in listed
+                                           if outcomes is None or outcome in outcomes}  # fmt: skip
     names = ("world", "episode", "t", *(f"{frame}_{part}" for part in DISTANCE_PARTS), "grasped")
     for world, episode, t, *values in zip(*(rows.get(name, []) for name in names), strict=True):
         for w, k, step, *d in zip(world, episode, t, *values, strict=True):
             if (w, k) in series:
                 series[(w, k)].append((step, *d))
     return {key: np.array(sorted(s), dtype=float)[:, 1:] for key, s in series.items() if s}
+
+
+def approach_series(eval_mcap: Path, episodes: str = "successful") -> list[np.ndarray]:
+    """The approaches (:func:`approach`) of the ``eval.mcap``'s ``episodes`` (a key of APPROACH_EPISODES)."""
+    outcomes = APPROACH_EPISODES[episodes]
+    series = episode_distances(eval_mcap, outcomes=outcomes).values()
+    return [approach(s) for s in series if outcomes is not None or s[:, 3].any()]
 
 
 def approach(series: np.ndarray) -> np.ndarray:
@@ -129,8 +144,9 @@ def _normalised(series: list[np.ndarray]) -> np.ndarray:
                      if len(s) > 1 else np.repeat(s[:, :3], GRID_POINTS, axis=0) for s in series])  # fmt: skip
 
 
-def distance_figure(eval_files: list[Path]):
-    """Fig. 7: one row per reward type (sorted), panels global / translation / rotation; and the reductions."""
+def distance_figure(eval_files: list[Path], episodes: str = "successful"):
+    """Fig. 7: one row per reward type (sorted) with ``episodes`` to show, panels global / translation /
+    rotation; and the reductions per reward type (``{"episodes": 0}`` for one left out)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -138,20 +154,23 @@ def distance_figure(eval_files: list[Path]):
 
     groups: dict[str, list[np.ndarray]] = {}
     for path in eval_files:
-        groups.setdefault(_reward_of(run_config(path)), []).extend(map(approach, episode_distances(path).values()))
-    names = sorted(groups)
+        groups.setdefault(_reward_of(run_config(path)), []).extend(approach_series(path, episodes))
+    reductions = {name: {"episodes": 0} for name, series in groups.items() if not series}
+    names = sorted(name for name, series in groups.items() if series)
+    if not names:
+        raise ValueError(f"no {episodes} episode with distances in the {len(eval_files)} evaluations "
+                         f"(reward types {', '.join(sorted(groups))})")  # fmt: skip
+    for name in sorted(reductions):
+        log.warning("Fig. 7 leaves out %s: no %s episode with distances in its evaluations", name.upper(), episodes)
     fig, axes = plt.subplots(len(names), 3, figsize=(13.5, 3.2 * len(names)), squeeze=False)
-    reductions = {}
     for row, name in zip(axes, names, strict=True):
         series = groups[name]
-        if not series:
-            raise ValueError(f"no §9-successful episode with distances among the {name} evaluations")
         reductions[name] = {"rotation": relative_reduction(series, 2), "translation": relative_reduction(series, 1),
                             "global": relative_reduction(series, 0), "episodes": len(series)}  # fmt: skip
         values, grid = _normalised(series), np.linspace(0.0, 1.0, GRID_POINTS)
         for c, (ax, panel) in enumerate(zip(row, DISTANCE_PANELS, strict=True)):
             low, mid, high = np.percentile(values[:, :, c], [25, 50, 75], axis=0)
-            ax.plot(grid, values[:, :, c].mean(axis=0), label=f"mean of {len(series)} episodes")
+            ax.plot(grid, values[:, :, c].mean(axis=0), label=f"mean of {len(series)} {episodes} episodes")
             ax.plot(grid, mid, ls="--", lw=0.8, label="median")
             ax.fill_between(grid, low, high, alpha=0.3, label="25-75 %")
             title = f"{name.upper()}: {panel}"
@@ -174,7 +193,7 @@ def _save(fig, out: Path) -> None:
     plt.close(fig)
 
 
-def write_figures(dirs: list[Path], out_dir: Path) -> dict[str, list[str]]:
+def write_figures(dirs: list[Path], out_dir: Path, approach_episodes: str = "successful") -> dict[str, list[str]]:
     """Write the figures that the dirs have data for into ``out_dir``; returns ``{file name: panel titles}``."""
     train_runs = [d for d in dirs if metrics_files(d)]
     eval_files = sorted({f for d in dirs for f in [d / "eval.mcap", *d.rglob("eval.mcap")] if f.is_file()})
@@ -192,10 +211,11 @@ def write_figures(dirs: list[Path], out_dir: Path) -> dict[str, list[str]]:
         panels["reward_curves.png"] = [ax.get_title() for ax in fig.axes]
         _save(fig, out_dir / "reward_curves.png")
     if eval_files:
-        fig, reductions = distance_figure(eval_files)
+        fig, reductions = distance_figure(eval_files, approach_episodes)
         panels["distance_minimisation.png"] = [ax.get_title() for ax in fig.axes]
         _save(fig, out_dir / "distance_minimisation.png")
-        summary = {"relative_reduction": reductions, "eval_files": list(map(str, eval_files))}
+        summary = {"relative_reduction": reductions, "approach_episodes": approach_episodes,
+                   "eval_files": list(map(str, eval_files))}
         write_new(out_dir / "distance_minimisation.json", json.dumps(summary, indent=2))
     return panels
 
@@ -204,8 +224,10 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("dirs", nargs="+", type=Path, help="training run dirs and/or dirs holding eval.mcap files")
     parser.add_argument("--out-dir", type=Path, default=Path("figures"))
+    parser.add_argument("--approach-episodes", choices=sorted(APPROACH_EPISODES), default="successful",
+                        help="Fig. 7's episodes: the §9 successes (the paper's) or every grasped one")  # fmt: skip
     args = parser.parse_args(argv)
-    for name, titles in write_figures(args.dirs, args.out_dir).items():
+    for name, titles in write_figures(args.dirs, args.out_dir, args.approach_episodes).items():
         print(f"wrote {args.out_dir / name}: panels {', '.join(titles)}")
 
 

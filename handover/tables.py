@@ -11,6 +11,9 @@ paper's layout, Succ., Ind., Total Succ. (with its 95 % Wilson interval) and Fai
 - rows grouped by reward type (``reward.distance``), the paper's row first
   (:mod:`handover.paper_results`), then one row per run of that type.
 
+``python -m handover.tables merge=[<tables dir>,...]`` evaluates nothing: it joins the ``tables.json`` of
+earlier calls (say one per run, run side by side on one GPU) into one ``tables.md`` and ``tables.json``.
+
 ``<out>`` is the Hydra run dir (a new one per call); nothing existing is overwritten.
 """
 
@@ -18,6 +21,7 @@ from __future__ import annotations
 
 import json
 import logging
+import os
 from pathlib import Path
 
 import hydra
@@ -56,7 +60,7 @@ def load_run(run_dir: Path) -> DictConfig:
 
 def cell_config(cfg: DictConfig, run_dir: Path, run: DictConfig, obj: str, perturbation: str) -> DictConfig:
     """The evaluate config of one table cell: ``cfg``'s evaluation settings, the run's env and agent groups."""
-    base = OmegaConf.masked_copy(cfg, [k for k in cfg if k not in ("runs", "objects", "perturbations")])
+    base = OmegaConf.masked_copy(cfg, [k for k in cfg if k not in ("runs", "merge", "objects", "perturbations")])
     cell = OmegaConf.merge(base, {group: run[group] for group in RUN_GROUPS})
     cell.sim.device = cfg.sim.device  # where this evaluation runs, not where the run trained
     cell.object, cell.perturbation = group_preset("object", obj), group_preset("perturbation", perturbation)
@@ -105,14 +109,12 @@ def markdown_tables(runs: list[dict], results: dict, thresholds: dict) -> str:
 
 def run_tables(cfg: DictConfig, out_dir: Path) -> dict:
     """Evaluate every run on every cell into ``out_dir``; write ``tables.md`` and ``tables.json`` (returned)."""
-    from handover.evaluate import run_evaluation, write_new
+    from handover.evaluate import run_evaluation
 
     run_dirs = [Path(to_absolute_path(str(r))) for r in cfg.runs]
     if not run_dirs:
         raise ValueError("runs=[...] needs at least one training run dir")
-    for name in ("tables.md", "tables.json"):
-        if (out_dir / name).exists():
-            raise FileExistsError(f"{out_dir / name} exists; write the tables into a new directory")
+    _refuse_existing(out_dir)
     trained = {str(d): load_run(d) for d in run_dirs}  # each run's config, read once
     runs = [{"name": f"{k}_{d.name}", "dir": str(d), "reward": str(trained[str(d)].reward.distance)}
             for k, d in enumerate(run_dirs)]  # fmt: skip
@@ -122,21 +124,64 @@ def run_tables(cfg: DictConfig, out_dir: Path) -> dict:
     for (run, obj, pert), cell in zip(cells, configs, strict=True):  # all configs checked before the first one runs
         log.info("evaluating %s on %s, perturbation %s", run["name"], obj, pert)
         results[(run["name"], obj, pert)] = run_evaluation(cell, out_dir / run["name"] / f"{obj}-{pert}")
-    thresholds = OmegaConf.to_container(cfg.thresholds)
+    cells = [{"run": name, "object": obj, "perturbation": pert, "eval_dir": f"{name}/{obj}-{pert}",
+              "episodes": s["episodes"], "outcomes": s["outcomes"], "endings": s["endings"]}
+             for (name, obj, pert), s in results.items()]  # fmt: skip
+    return write_tables(out_dir, runs, cells, OmegaConf.to_container(cfg.thresholds))
+
+
+def merge_tables(table_dirs: list[Path], out_dir: Path) -> dict:
+    """Join the ``tables.json`` of earlier calls into one ``tables.md`` and ``tables.json`` (returned)."""
+    if not table_dirs:
+        raise ValueError("merge=[...] needs at least one tables dir")
+    _refuse_existing(out_dir)
+    documents = []
+    for d in table_dirs:
+        if not (d / "tables.json").is_file():
+            raise ValueError(f"{d}: not a tables dir (no tables.json)")
+        documents.append(json.loads((d / "tables.json").read_text()))
+    thresholds = documents[0]["thresholds"]
+    for d, doc in zip(table_dirs, documents, strict=True):
+        if doc["thresholds"] != thresholds:
+            raise ValueError(f"{d}: thresholds {doc['thresholds']} differ from {table_dirs[0]}'s {thresholds}")
+    runs = [run for doc in documents for run in doc["runs"]]
+    names = [run["name"] for run in runs]
+    if len(set(names)) < len(names):
+        raise ValueError(f"run names repeat across the tables dirs ({', '.join(names)}); "
+                         "give the runs distinct dir names")
+    # each cell's eval.* stay where they are; relative paths keep the dirs movable together
+    cells = [{**cell, "eval_dir": os.path.relpath(d / cell["eval_dir"], out_dir)}
+             for d, doc in zip(table_dirs, documents, strict=True) for cell in doc["cells"]]  # fmt: skip
+    return write_tables(out_dir, runs, cells, thresholds, merged_from=[str(d) for d in table_dirs])
+
+
+def write_tables(out_dir: Path, runs: list[dict], cells: list[dict], thresholds: dict, **extra) -> dict:
+    """``tables.md`` and ``tables.json`` (returned) from the runs and their cells' summaries."""
+    from handover.evaluate import write_new
+
+    results = {(c["run"], c["object"], c["perturbation"]): c for c in cells}
     table = markdown_tables(runs, results, thresholds)
-    document = {"runs": runs, "thresholds": thresholds, "paper": paper_results.TABLES,
-                "cells": [{"run": name, "object": obj, "perturbation": pert, "eval_dir": f"{name}/{obj}-{pert}",
-                           "episodes": s["episodes"], "outcomes": s["outcomes"], "endings": s["endings"]}
-                          for (name, obj, pert), s in results.items()]}  # fmt: skip
+    document = {"runs": runs, "thresholds": thresholds, "paper": paper_results.TABLES, **extra, "cells": cells}
+    out_dir.mkdir(parents=True, exist_ok=True)
     write_new(out_dir / "tables.md", table)
     write_new(out_dir / "tables.json", json.dumps(document, indent=2))
     print(table)
     return document
 
 
+def _refuse_existing(out_dir: Path) -> None:
+    for name in ("tables.md", "tables.json"):
+        if (out_dir / name).exists():
+            raise FileExistsError(f"{out_dir / name} exists; write the tables into a new directory")
+
+
 @hydra.main(version_base="1.3", config_path="../conf", config_name="tables")
 def main(cfg: DictConfig) -> None:
-    run_tables(cfg, Path(HydraConfig.get().runtime.output_dir))
+    out_dir = Path(HydraConfig.get().runtime.output_dir)
+    if cfg.merge:
+        merge_tables([Path(to_absolute_path(str(d))) for d in cfg.merge], out_dir)
+    else:
+        run_tables(cfg, out_dir)
 
 
 if __name__ == "__main__":

@@ -64,12 +64,14 @@ def png_size(path: Path) -> tuple[int, int]:
     return struct.unpack(">II", data[16:24])
 
 
-def write_eval(path: Path, distance: str, rotation_end: float) -> None:
+def write_eval(path: Path, distance: str, rotation_end: float, handed_over: bool = True) -> None:
     """An eval.mcap as handover.evaluate writes it: two successes whose hand rotation goes 1 -> rotation_end
     and hand translation 0.5 -> 0.25 from reset to the grasp (steps 8 and 18 of 11 and 21), then both rise
-    (the carry: not Fig. 7's); one fail (rotation 1 -> 0, ignored)."""
-    episodes = [{"world": 0, "episode": 0, "outcome": "success"}, {"world": 0, "episode": 1, "outcome": "fail"},
-                {"world": 1, "episode": 0, "outcome": "indetermination"}]  # fmt: skip
+    (the carry: not Fig. 7's); one fail, also grasped (step 2 of 5, rotation 1 -> 0: not Fig. 7's unless
+    grasped episodes are asked for). ``handed_over=False``: the two successes are fails as well."""
+    first, second = ("success", "indetermination") if handed_over else ("fail", "fail")
+    episodes = [{"world": 0, "episode": 0, "outcome": first}, {"world": 0, "episode": 1, "outcome": "fail"},
+                {"world": 1, "episode": 0, "outcome": second}]  # fmt: skip
     lengths, ends = {(0, 0): 11, (0, 1): 5, (1, 0): 21}, {(0, 0): rotation_end, (0, 1): 0.0, (1, 0): rotation_end}
     rows, start = [], {(0, 0): 0, (0, 1): 11, (1, 0): 0}
     for step in range(21):
@@ -111,6 +113,21 @@ def test_distance_minimisation_per_reward_type(evals):
     titles = [ax.get_title() for ax in fig.axes]
     assert titles == ["DQ: global", "DQ: translation (-50 %)", "DQ: rotation (-50 %)",
                       "EULER: global", "EULER: translation (-50 %)", "EULER: rotation (+20 %)"]  # fmt: skip
+
+
+def test_agents_that_hand_nothing_over(evals, caplog):
+    write_eval(evals / "2_matrix" / "prism-none" / "eval.mcap", "matrix", rotation_end=0.8, handed_over=False)
+    files = sorted(evals.rglob("eval.mcap"))
+    fig, reductions = distance_figure(files)  # the paper's selection: MATRIX has no success, so no row
+    assert reductions["matrix"] == {"episodes": 0} and "leaves out MATRIX" in caplog.text
+    assert [ax.get_title() for ax in fig.axes][::3] == ["DQ: global", "EULER: global"]
+    fig, reductions = distance_figure(files, episodes="grasped")  # every grasped episode, the fail's too
+    assert [reductions[name]["episodes"] for name in ("dq", "euler", "matrix")] == [3, 3, 3]
+    assert reductions["dq"]["rotation"] == pytest.approx((0.5 + 0.5 + 1.0) / 3)
+    assert reductions["matrix"]["rotation"] == pytest.approx((0.2 + 0.2 + 1.0) / 3)
+    assert len(fig.axes) == 9
+    with pytest.raises(ValueError, match=r"no successful episode .* in the 1 evaluations \(reward types matrix\)"):
+        distance_figure(files[-1:])
 
 
 def test_cli_writes_both_figures_and_never_overwrites(runs, evals, tmp_path):

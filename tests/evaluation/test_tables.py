@@ -8,7 +8,7 @@ from omegaconf import OmegaConf
 
 from handover.logging import McapMetricsWriter
 from handover.sim.config import compose_config
-from handover.tables import run_tables
+from handover.tables import merge_tables, run_tables, write_tables
 from handover.task.env import POLICY_OBS_DIM
 from tests.evaluation.test_evaluate_app import _save_checkpoint
 
@@ -64,3 +64,59 @@ def test_bad_inputs_are_refused_before_any_evaluation(tmp_path):
     with pytest.raises(ValueError, match="not a training run dir"):
         run_tables(cfg, tmp_path / "out")
     assert not (tmp_path / "out").exists()
+
+
+def _summary(success: float, indetermination: float, episodes: int = 10) -> dict:
+    """A cell as ``tables.json`` holds it (the outcome fields ``markdown_tables`` reads)."""
+    total = success + indetermination
+    outcomes = {"success": {"percent": success}, "indetermination": {"percent": indetermination},
+                "total_success": {"percent": total, "ci95_percent": [total / 2, (100 + total) / 2]},
+                "fail": {"percent": 100 - total}}  # fmt: skip
+    return {"episodes": episodes, "outcomes": outcomes, "endings": {"success": round(success * episodes / 100)}}
+
+
+def _tables_dir(path: Path, run_name: str, reward: str, success: float, thresholds: dict) -> Path:
+    runs = [{"name": run_name, "dir": f"/runs/{run_name}", "reward": reward}]
+    cells = [{"run": run_name, "object": "prism", "perturbation": "none", "eval_dir": f"{run_name}/prism-none",
+              **_summary(success, 10.0)}]  # fmt: skip
+    write_tables(path, runs, cells, thresholds)
+    return path
+
+
+def test_merge_joins_tables_of_separate_calls(tmp_path):
+    thresholds = {"success_translation": 0.05}
+    a = _tables_dir(tmp_path / "a", "0_dq_s0", "dq", 80.0, thresholds)
+    b = _tables_dir(tmp_path / "b", "0_euler_s0", "euler", 30.0, thresholds)
+    out = tmp_path / "joined"
+    document = merge_tables([a, b], out)
+
+    assert [r["name"] for r in document["runs"]] == ["0_dq_s0", "0_euler_s0"]
+    assert document["merged_from"] == [str(a), str(b)]
+    assert [(out / c["eval_dir"]).resolve() for c in document["cells"]] == [a / "0_dq_s0/prism-none",
+                                                                           b / "0_euler_s0/prism-none"]
+    table = (out / "tables.md").read_text()
+    assert "| DQ 0_dq_s0 (n = 10) | 80.0 | 10.0 | 90.0 (45.0-95.0) | 10.0 |" in table
+    assert "| EULER 0_euler_s0 (n = 10) | 30.0 | 10.0 | 40.0 (20.0-70.0) | 60.0 |" in table
+    assert table.index("DQ (paper)") < table.index("DQ 0_dq_s0") < table.index("EULER (paper)")
+    written = json.loads((out / "tables.json").read_text())
+    assert written["cells"] == document["cells"] and written["paper"]["none"]["dq"]["prism"] == [59, 32, 91, 9]
+
+
+def test_merge_refuses_what_it_cannot_join_and_writes_nothing(tmp_path):
+    a = _tables_dir(tmp_path / "a", "0_dq_s0", "dq", 80.0, {"success_translation": 0.05})
+    other = _tables_dir(tmp_path / "b", "0_dq_s0", "dq", 70.0, {"success_translation": 0.05})
+    strict = _tables_dir(tmp_path / "c", "0_dq_s1", "dq", 70.0, {"success_translation": 0.02})
+    out = tmp_path / "joined"
+    with pytest.raises(ValueError, match=r"run names repeat .*0_dq_s0, 0_dq_s0"):
+        merge_tables([a, other], out)
+    with pytest.raises(ValueError, match=r"thresholds \{'success_translation': 0.02\} differ"):
+        merge_tables([a, strict], out)
+    with pytest.raises(ValueError, match="not a tables dir"):
+        merge_tables([a, tmp_path], out)
+    with pytest.raises(ValueError, match="at least one tables dir"):
+        merge_tables([], out)
+    assert not out.exists()
+    before = (a / "tables.md").read_text()
+    with pytest.raises(FileExistsError, match=r"tables\.md exists"):
+        merge_tables([other], a)
+    assert (a / "tables.md").read_text() == before
