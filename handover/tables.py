@@ -178,6 +178,8 @@ def _refuse_existing(out_dir: Path) -> None:
 @hydra.main(version_base="1.3", config_path="../conf", config_name="tables")
 def main(cfg: DictConfig) -> None:
     out_dir = Path(HydraConfig.get().runtime.output_dir)
+    if cfg.merge and not OmegaConf.is_missing(cfg, "runs"):
+        raise ValueError(f"give runs=[...] (evaluate) or merge=[...] (join), not both: runs={list(cfg.runs)}")
     if cfg.merge:
         merge_tables([Path(to_absolute_path(str(d))) for d in cfg.merge], out_dir)
     else:

@@ -1,6 +1,8 @@
 """``handover.tables``: two small real runs (untrained checkpoints, CPU) evaluated into the paper's tables."""
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -13,6 +15,7 @@ from handover.task.env import POLICY_OBS_DIM
 from tests.evaluation.test_evaluate_app import _save_checkpoint
 
 RUN = ["sim=cpu", "task.episode_length=40", "task.bank_size=64"]
+REPO_DIR = Path(__file__).resolve().parents[2]
 
 
 def compose_app(name: str, *overrides: str):
@@ -120,3 +123,7 @@ def test_merge_refuses_what_it_cannot_join_and_writes_nothing(tmp_path):
     with pytest.raises(FileExistsError, match=r"tables\.md exists"):
         merge_tables([other], a)
     assert (a / "tables.md").read_text() == before
+    command = [sys.executable, "-m", "handover.tables", f"merge=[{a}]", f"runs=[{tmp_path}]",
+               f"hydra.run.dir={out}"]  # fmt: skip
+    result = subprocess.run(command, cwd=REPO_DIR, capture_output=True, text=True, timeout=120)
+    assert result.returncode != 0 and "not both" in result.stderr and not (out / "tables.md").exists()
