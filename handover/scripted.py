@@ -44,9 +44,14 @@ class ScriptedReceiver:
     """How far along the object's long axis towards its centre (the grasp frame's y) the hand closes [m],
     from the grasp frame. The grasp frame sits 0.175 m from the centre of every object (TASK.md §4), at
     the very end of the 0.35 m ones, where the closing fingers often find too little to hold."""
+    finger_shift: float = 0.0
+    """How far along the fingers (the hand frame's z) from the hand frame the hand closes [m]. The hand frame
+    sits 3.6 cm below the finger-base line; 0.01 closes with the object nearer the finger roots, where the giver's
+    calibrated grasp holds the cylinders. With ``settled_flexion`` 1.40 it handed the cylinders over 9-11 points
+    more often (shift 0) at 1-7 points fewer prisms, within the noise (docs/task.md, "The scripted receiver")."""
     position_tolerance: float = 0.01
     """Offset [m] of the hand frame from the axis it closes along (the grasp frame's x, moved by
-    ``grasp_shift``) that counts as aligned."""
+    ``grasp_shift`` and ``finger_shift``) that counts as aligned."""
     rotation_tolerance: float = 0.1
     """Angle [rad] between the hand and grasp frames that counts as aligned."""
     funnel_width: float = 3.0
@@ -93,7 +98,8 @@ class ScriptedReceiver:
         in_tool_r = Rotation.from_quat(hand_in_tool[3:].cpu().numpy())
         hand_p, hand_r = tool_p + tool_r.apply(offset), tool_r * in_tool_r
 
-        aim_p = grasp_p + grasp_r.apply([0.0, self.grasp_shift, 0.0])  # where the hand frame closes, on its x
+        # Where the hand frame closes, on its x: back along the fingers by finger_shift, the object nearer their roots.
+        aim_p = grasp_p + grasp_r.apply([0.0, self.grasp_shift, -self.finger_shift])
         hand_in_grasp = grasp_r.inv().apply(hand_p - aim_p)
         misalignment = np.maximum(np.linalg.norm(hand_in_grasp[:, 1:], axis=1) / self.position_tolerance,
                                   (grasp_r.inv() * hand_r).magnitude() / self.rotation_tolerance)  # fmt: skip

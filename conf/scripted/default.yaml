@@ -4,6 +4,7 @@
 pre_grasp_distance: 0.08   # [m] behind the grasp frame along its x (the palm normal): the approach's far end
 grasp_standoff: 0.01       # [m] short of the grasp frame along its x: where the hand frame closes
 grasp_shift: 0.0           # [m] along the object axis towards its centre, from the grasp frame: where the hand closes
+finger_shift: 0.0          # [m] along the fingers (hand frame z) from the hand frame: where the object sits as the hand closes
 position_tolerance: 0.01   # [m] offset from the grasp frame's x axis that counts as aligned
 rotation_tolerance: 0.1    # [rad] hand to grasp frame angle that counts as aligned
 funnel_width: 3.0          # misalignment (in tolerances beyond one) over which the goal slides back to pre-grasp

@@ -15,12 +15,13 @@ STEPS = {"translation_step": 0.02, "rotation_step": math.radians(8.5)}
 HAND_IS_TOOL = torch.tensor([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])  # hand frame in the tool frame (p, q xyzw)
 
 
-def _obs(hand_x: float, roll: float, synergies: tuple[float, float, float], hand_y: float = 0.0) -> list[float]:
+def _obs(hand_x: float, roll: float, synergies: tuple[float, float, float], hand_y: float = 0.0,
+         hand_z: float = 0.0) -> list[float]:  # fmt: skip
     """Policy observations with the grasp frame at the origin (identity, its palm normal along +x, the object's
-    long axis towards its centre along +y) and the hand (= tool) frame at (``hand_x``, ``hand_y``, 0), rolled by
-    ``roll`` about x; quaternions wxyz."""
+    long axis towards its centre along +y, the fingers along +z) and the hand (= tool) frame at (``hand_x``,
+    ``hand_y``, ``hand_z``), rolled by ``roll`` about x; quaternions wxyz."""
     hand_q = [math.cos(roll / 2), math.sin(roll / 2), 0.0, 0.0]
-    return [hand_x, hand_y, 0.0, *hand_q, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, *synergies]
+    return [hand_x, hand_y, hand_z, *hand_q, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, *synergies]
 
 
 def test_scripted_receiver_reads_its_phase_from_the_observation():
@@ -72,6 +73,25 @@ def test_grasp_shift_moves_where_the_hand_closes_but_not_what_is_carried():
     torch.testing.assert_close(actions[0], torch.cat([torch.zeros(6), torch.ones(3)]))
     assert actions[1, 1] > 0.5 and actions[1, 0] < 0  # towards the shifted axis, and back off along the normal
     torch.testing.assert_close(actions[2, :6], receiver.carry_speed * torch.eye(6)[2])
+
+
+def test_finger_shift_closes_with_the_object_nearer_the_fingers():
+    from handover.scripted import ScriptedReceiver
+
+    receiver = ScriptedReceiver(finger_shift=0.01)
+    preshape, settled = (1.0, 0.8, 0.8), (1.5, 1.5, 1.0)
+    obs = torch.tensor([
+        _obs(-0.01, 0.0, preshape, hand_z=-0.01),  # 1 cm back along the fingers from the grasp frame: close, arm still
+        _obs(-0.01, 0.0, preshape),                # hand frame on the grasp frame: 1 tolerance off, not yet closing
+        _obs(-0.01, 0.0, settled, hand_z=-0.01),   # carrying: the grasp frame to the target, as without the shift
+    ])  # fmt: skip
+    target = torch.tensor([[0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]]).expand(len(obs), -1)
+    actions = receiver.act(obs, HAND_IS_TOOL, target, **STEPS)
+
+    torch.testing.assert_close(actions[0], torch.cat([torch.zeros(6), torch.ones(3)]))
+    assert actions[1, 2] < -0.3 and actions[1, 6:].abs().max() < 1e-6  # back along the fingers, hand at the preshape
+    unshifted = ScriptedReceiver().act(obs[2:], HAND_IS_TOOL, target[2:], **STEPS)
+    torch.testing.assert_close(actions[2:], unshifted)
 
 
 def test_scripted_receiver_hands_the_prism_over():
