@@ -1,0 +1,4 @@
+- sim=cpu
+- episodes=96
+- checkpoint=/work/main/outputs/fs_imit/imitation.pt
+- object=prism

@@ -1,0 +1,5 @@
+- sim=cpu
+- episodes=96
+- checkpoint=/work/main/outputs/fs_imit/imitation.pt
+- object=prism
+- perturbation=moving_giver
