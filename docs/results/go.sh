@@ -11,6 +11,8 @@
 #                                          and B; default: adaptive and fixed rate), evaluated like imit
 #   bash .gpu/go.sh pack                   $OUT/results.tar.xz (no checkpoints, no eval.mcap) and
 #                                          $OUT/checkpoints.tar (each run's latest model_*.pt)
+# To cut a mode short use plain `timeout N bash .gpu/go.sh ...` (SIGTERM to the whole group): the jobs a mode
+# starts with & ignore SIGINT (non-interactive bash), so `timeout -s INT` would stop go.sh and leave them running.
 set -u
 source /tmp/site.env
 export PYTHONPATH=$PWD:${PYTHONPATH:-}
