@@ -12,10 +12,9 @@ from handover.logging import McapMetricsWriter
 from handover.sim.config import compose_config
 from handover.tables import merge_tables, run_tables, write_tables
 from handover.task.env import POLICY_OBS_DIM
-from tests.evaluation.test_evaluate_app import _save_checkpoint
+from tests.evaluation.test_evaluate_app import REPO_DIR, _save_checkpoint
 
 RUN = ["sim=cpu", "task.episode_length=40", "task.bank_size=64"]
-REPO_DIR = Path(__file__).resolve().parents[2]
 
 
 def compose_app(name: str, *overrides: str):
