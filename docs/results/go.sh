@@ -3,6 +3,7 @@
 #   bash .gpu/go.sh paper SECONDS WORLDS   the paper's nine trainings side by side on the one card: DQ, EULER
 #                                          and MATRIX on the prism, seeds 0-2, WORLDS worlds each
 #   bash .gpu/go.sh resume SECONDS WORLDS  the nine again, each resumed from its latest checkpoint
+#   bash .gpu/go.sh one SECONDS WORLDS ["OVERRIDES"]  one DQ training on the prism (run dir one), evaluated like imit
 #   bash .gpu/go.sh tables EPISODES        handover.tables for each run side by side, joined (merge=...),
 #                                          then handover.report (Figs. 5 and 7) over the runs and the tables
 #   bash .gpu/go.sh imit "OVERRIDES"       DAgger with the scripted receiver's evaluations alongside, then the
@@ -43,7 +44,7 @@ evaluate_four() {  # evaluate_four PREFIX OVERRIDES...: the four objects with an
   wait
 }
 
-case ${1:?paper|resume|tables|imit|ppo|pack} in
+case ${1:?paper|resume|one|tables|imit|ppo|pack} in
 paper)
   budget=${2:?seconds}; worlds=${3:?worlds}
   stamp "paper: nine trainings, $worlds worlds, $budget s"
@@ -61,6 +62,14 @@ resume)
       time_budget_s="$budget" save_interval=25 "${extra[@]}" hydra.run.dir="$runs/$run" >> "$runs/$run.log" 2>&1 &
   done
   wait; stamp "resume done"
+  ;;
+one)
+  budget=${2:?seconds}; worlds=${3:?worlds}; read -r -a over <<< "${4:-}"
+  stamp "one: dq on the prism, $worlds worlds, $budget s ${over[*]}"
+  python -m handover.train reward=dq object=prism num_envs="$worlds" time_budget_s="$budget" save_interval=25 \
+    "${over[@]}" "${extra[@]}" hydra.run.dir="$runs/one" > "$runs/one.log" 2>&1
+  stamp "one rc=$?"
+  evaluate_four one checkpoint="$runs/one" "${extra[@]}"
   ;;
 tables)
   episodes=${2:?episodes}
