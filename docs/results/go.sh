@@ -3,7 +3,7 @@
 #   bash .gpu/go.sh paper SECONDS WORLDS   the paper's nine trainings side by side on the one card: DQ, EULER
 #                                          and MATRIX on the prism, seeds 0-2, WORLDS worlds each
 #   bash .gpu/go.sh resume SECONDS WORLDS  the nine again, each resumed from its latest checkpoint
-#   bash .gpu/go.sh one SECONDS WORLDS ["OVERRIDES"]  one DQ training on the prism (run dir one), evaluated like imit
+#   bash .gpu/go.sh one SECONDS WORLDS ["OVERRIDES"]  one DQ training on the prism with the training OVERRIDES, evaluated like imit
 #   bash .gpu/go.sh tables EPISODES        handover.tables for each run side by side, joined (merge=...),
 #                                          then handover.report (Figs. 5 and 7) over the runs and the tables
 #   bash .gpu/go.sh imit "OVERRIDES"       DAgger with the scripted receiver's evaluations alongside, then the
