@@ -28,8 +28,13 @@ git log -1 --format=%h >> "$OUT/gpu.txt"
 t0=$(date +%s)
 stamp() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a "$OUT/timeline.txt"; }
 paper_runs=(dq_s0 dq_s1 dq_s2 euler_s0 euler_s1 euler_s2 matrix_s0 matrix_s1 matrix_s2)
-read -r -a extra <<< "${GO_EXTRA:-}"  # overrides for every paper/resume/tables call (a CPU dry run: sim=cpu ...)
+read -r -a extra <<< "${GO_EXTRA:-}"  # overrides for every paper/resume/one/tables call (a CPU dry run: sim=cpu ...)
 
+train() {  # train RUN OVERRIDES...: handover.train on the prism into $runs/RUN (its log appended to: a resume goes on)
+  local run=$1; shift
+  python -m handover.train object=prism save_interval=25 "$@" "${extra[@]}" hydra.run.dir="$runs/$run" \
+    >> "$runs/$run.log" 2>&1
+}
 evaluate() {  # evaluate NAME OVERRIDES...: 1024 held-out episodes
   local name=$1; shift
   python -m handover.evaluate episodes=1024 "$@" hydra.run.dir="$runs/ev/$name" > "$runs/ev_$name.log" 2>&1
@@ -45,29 +50,19 @@ evaluate_four() {  # evaluate_four PREFIX OVERRIDES...: the four objects with an
 }
 
 case ${1:?paper|resume|one|tables|imit|ppo|pack} in
-paper)
+paper|resume)
   budget=${2:?seconds}; worlds=${3:?worlds}
-  stamp "paper: nine trainings, $worlds worlds, $budget s"
+  stamp "$1: nine trainings, $worlds worlds, $budget s"
   for run in "${paper_runs[@]}"; do
-    python -m handover.train reward="${run%_s*}" object=prism seed="${run#*_s}" num_envs="$worlds" \
-      time_budget_s="$budget" save_interval=25 "${extra[@]}" hydra.run.dir="$runs/$run" > "$runs/$run.log" 2>&1 &
+    from=(); [ "$1" = resume ] && from=(resume="$runs/$run")
+    train "$run" reward="${run%_s*}" seed="${run#*_s}" num_envs="$worlds" time_budget_s="$budget" "${from[@]}" &
   done
-  wait; stamp "paper done"
-  ;;
-resume)
-  budget=${2:?seconds}; worlds=${3:?worlds}
-  stamp "resume: nine trainings, $worlds worlds, $budget s"
-  for run in "${paper_runs[@]}"; do
-    python -m handover.train reward="${run%_s*}" object=prism seed="${run#*_s}" num_envs="$worlds" resume="$runs/$run" \
-      time_budget_s="$budget" save_interval=25 "${extra[@]}" hydra.run.dir="$runs/$run" >> "$runs/$run.log" 2>&1 &
-  done
-  wait; stamp "resume done"
+  wait; stamp "$1 done"
   ;;
 one)
   budget=${2:?seconds}; worlds=${3:?worlds}; read -r -a over <<< "${4:-}"
   stamp "one: dq on the prism, $worlds worlds, $budget s ${over[*]}"
-  python -m handover.train reward=dq object=prism num_envs="$worlds" time_budget_s="$budget" save_interval=25 \
-    "${over[@]}" "${extra[@]}" hydra.run.dir="$runs/one" > "$runs/one.log" 2>&1
+  train one reward=dq num_envs="$worlds" time_budget_s="$budget" "${over[@]}"
   stamp "one rc=$?"
   evaluate_four one checkpoint="$runs/one" "${extra[@]}"
   ;;
