@@ -4,10 +4,13 @@ Behaviour cloning of the scripted receiver (:mod:`handover.scripted`), with opti
 Gordon and Bagnell, 2011). Every round resets all worlds and runs ``steps_per_round`` policy steps. In
 round 0 the expert acts; in every later round the actor fitted so far acts, sampling its Gaussian (std
 ``agent.actor.distribution_cfg.init_std``, the noise PPO starts with), while the expert runs alongside
-on the same observations and labels every state the actor reaches with its own action. The expert keeps
-no state (its phase is read from the observation), so its label of a state does not depend on who led
-there; on the prism three rounds give 92.7 % total success on the CPU, behaviour cloning (one round)
-about 71 % (docs/benchmarks.md), and three is the default. After each round:
+and labels every state the actor reaches with its own action. The expert keeps no state (its phase is
+read from the observation), so its label of a state does not depend on who led there; on the prism three
+rounds give 92.7 % total success on the CPU, behaviour cloning (one round) about 71 %
+(docs/benchmarks.md), and three is the default. The expert always sees the exact policy values
+(:meth:`~handover.task.env.HandoverEnv.exact_policy_observations`): under ``obs_noise`` the actor learns
+from the noisy ones what a noise-free expert would do, instead of copying the expert's own noisy mistakes.
+After each round:
 
 - the actor's and critic's observation normalisers take in the round's observations;
 - the actor's mean is fitted to every label so far (mean squared error, ``fit_steps`` Adam steps);
@@ -102,7 +105,7 @@ def collect(env, expert, actor, steps: int, gamma: float) -> Rollout:
     observed, labels, rewards, dones, ended = [], [], [], [], []
     with torch.no_grad():  # not inference_mode: the samples are fitted on later
         for _ in range(steps):
-            label = expert(obs["policy"])
+            label = expert(env.exact_policy_observations())  # under obs_noise the teacher sees true states
             action = label if actor is None else actor(obs.to(model_device(actor)), stochastic_output=True)
             observed.append(obs)
             labels.append(label)

@@ -132,6 +132,7 @@ class HandoverEnv(VecEnv):
         )}  # fmt: skip
         if self._critic_obs is not None:
             self._t["critic"] = wp.to_torch(self._critic_obs)
+        self._exact_policy_obs = None  # allocated by the first exact_policy_observations()
         self._graph = None
         self._step_count = 0
         self.reset()
@@ -326,6 +327,24 @@ class HandoverEnv(VecEnv):
         if "critic" in self._t:
             groups["critic"] = self._t["critic"].clone()
         return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
+
+    def exact_policy_observations(self) -> torch.Tensor:
+        """The ``policy`` values of the current states without ``obs_noise`` (N, 17), a fresh tensor.
+
+        For a teacher that labels what a noisy student saw (:mod:`handover.imitate`); without noise they
+        equal ``policy``. Computed on demand, outside the captured step, so training pays nothing for it.
+        """
+        if self._exact_policy_obs is None:
+            self._exact_policy_obs = wp.zeros_like(self._policy_obs)
+        exact = fk.ObservationNoise()  # all stds 0: the kernel then leaves every value bit-identical
+
+        def work() -> None:
+            fk.launch_compute_policy_observations(frames=self._frames, joint_q=self.scene.state.joint_q,
+                                                  hand=self._hand, episode=self._episode, params=self._params,
+                                                  noise=exact, obs=self._exact_policy_obs)  # fmt: skip
+
+        self._on_warp_stream(work)
+        return wp.to_torch(self._exact_policy_obs).clone()
 
     def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
         """Apply ``actions`` (num_envs, 9) for one policy step; see :class:`rsl_rl.env.VecEnv`.

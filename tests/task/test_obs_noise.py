@@ -90,7 +90,8 @@ def test_zero_noise_is_exact_and_noise_is_seeded_per_step():
 
 @pytest.mark.slow
 def test_env_noise_reaches_policy_only():
-    """Two envs alike but for obs_noise=sensor: same physics and critic values, noisy policy values."""
+    """Two envs alike but for obs_noise=sensor: same physics and critic values, noisy policy values; the
+    noisy env's exact policy values are the noise-free env's."""
     from handover.sim.config import compose_config
     from handover.task import make_env
 
@@ -103,6 +104,7 @@ def test_env_noise_reaches_policy_only():
     for _ in range(3):
         (exact, *_), (noisy, *_) = (env.step(zero) for env in envs)
         assert torch.equal(exact["critic"], noisy["critic"])
+        assert torch.equal(envs[1].exact_policy_observations(), exact["policy"])  # what a teacher sees
         error = (noisy["policy"] - exact["policy"]).abs()
         assert (error[:, :3] > 0).all() and (error[:, :3] < 5 * STD["tool_position"]).all()
         assert (error[:, 7:10] > 0).all() and (error[:, 7:10] < 5 * STD["object_position"]).all()

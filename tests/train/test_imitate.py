@@ -11,7 +11,7 @@ import torch
 from rsl_rl.models import MLPModel
 from tensordict import TensorDict
 
-from handover.imitate import Rollout, discounted_returns, fit, merged, object_configs, run_imitation
+from handover.imitate import Rollout, collect, discounted_returns, fit, merged, object_configs, run_imitation
 from handover.logging import read_metrics
 from handover.runner import acting_runner
 from handover.runner.checkpoints import read_checkpoint
@@ -173,6 +173,28 @@ def test_imitation_of_several_objects_fits_one_actor_to_all(tmp_path):
     assert first["episodes"] == sum(r["episodes"] for r in first["by_object"].values()) >= 2 * WORLDS
     actor = read_checkpoint(tmp_path / "run" / "imitation.pt")["actor_state_dict"]
     assert int(actor["obs_normalizer.count"]) == 2 * WORLDS * STEPS
+
+
+@pytest.mark.slow
+def test_the_expert_labels_from_exact_values_under_observation_noise():
+    """Twin envs but for obs_noise=sensor, both run by a recording expert: it sees the same exact values
+    in both, while the noisy rollout stores (for the actor) values that differ from them."""
+    seen = {}
+    rollouts = {}
+    for noise in ("none", "sensor"):
+        env = make_env(compose_config(["sim=cpu", "sim.num_envs=2", "task.bank_size=64", f"obs_noise={noise}"]))
+        seen[noise] = []
+
+        def expert(values, inputs=seen[noise]):
+            inputs.append(values.clone())
+            return torch.zeros(values.shape[0], 9)
+
+        rollouts[noise] = collect(env, expert, None, steps=3, gamma=GAMMA)
+    assert all(torch.equal(a, b) for a, b in zip(seen["none"], seen["sensor"], strict=True))
+    labelled = torch.cat(seen["none"])
+    assert torch.equal(rollouts["none"].obs["policy"], labelled)
+    noise = (rollouts["sensor"].obs["policy"] - labelled)[:, :3].abs()  # tool position, std 2 mm in sensor
+    assert (noise > 0).all() and (noise < 0.05).all()
 
 
 @pytest.mark.parametrize("key", ["rounds", "steps_per_round", "fit_steps", "mini_batch_size"])
