@@ -1,0 +1,5 @@
+- sim=cpu
+- num_envs=32
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- scripted.grasp_shift=0.02
+- obs_noise=sensor
