@@ -10,6 +10,8 @@
 #                                          imitation's on the four objects with and without moving_giver
 #   bash .gpu/go.sh ppo CKPT SECONDS ["A" "B"]  two PPO trainings from CKPT at 8192 worlds at once (overrides A
 #                                          and B; default: adaptive and fixed rate), evaluated like imit
+#   bash .gpu/go.sh eval NAME CKPT ["OVERRIDES"]  CKPT (a checkpoint or run dir) evaluated like imit, with
+#                                          the evaluation OVERRIDES (say obs_noise=sensor), into ev/NAME_*
 #   bash .gpu/go.sh pack                   $OUT/results.tar.xz (no checkpoints, no eval.mcap) and
 #                                          $OUT/checkpoints.tar (each run's latest model_*.pt)
 # To cut a mode short use plain `timeout N bash .gpu/go.sh ...` (SIGTERM to the whole group): the jobs a mode
@@ -49,7 +51,7 @@ evaluate_four() {  # evaluate_four PREFIX OVERRIDES...: the four objects with an
   wait
 }
 
-case ${1:?paper|resume|one|tables|imit|ppo|pack} in
+case ${1:?paper|resume|one|tables|imit|ppo|eval|pack} in
 paper|resume)
   budget=${2:?seconds}; worlds=${3:?worlds}
   stamp "$1: nine trainings, $worlds worlds, $budget s"
@@ -108,6 +110,11 @@ ppo)
   wait; stamp "ppo done"
   evaluate_four ppo_a checkpoint="$runs/ppo_a"
   evaluate_four ppo_b checkpoint="$runs/ppo_b"
+  ;;
+eval)
+  name=${2:?name}; start=${3:?checkpoint}; read -r -a over <<< "${4:-}"
+  stamp "eval $name: $start ${over[*]}"
+  evaluate_four "$name" checkpoint="$start" "${over[@]}" "${extra[@]}"
   ;;
 pack)  # also after a timeout cut the other modes short: whatever is there
   for f in "$runs"/*.log; do [ -f "$f" ] && tail -c 2000000 "$f" > "$f.tail" && mv "$f.tail" "$f"; done
