@@ -179,8 +179,7 @@ def test_imitation_of_several_objects_fits_one_actor_to_all(tmp_path):
 def test_the_expert_labels_from_exact_values_under_observation_noise():
     """Twin envs but for obs_noise=sensor, both run by a recording expert: it sees the same exact values
     in both, while the noisy rollout stores (for the actor) values that differ from them."""
-    seen = {}
-    rollouts = {}
+    seen, rollouts = {}, {}
     for noise in ("none", "sensor"):
         env = make_env(compose_config(["sim=cpu", "sim.num_envs=2", "task.bank_size=64", f"obs_noise={noise}"]))
         seen[noise] = []
@@ -193,8 +192,8 @@ def test_the_expert_labels_from_exact_values_under_observation_noise():
     assert all(torch.equal(a, b) for a, b in zip(seen["none"], seen["sensor"], strict=True))
     labelled = torch.cat(seen["none"])
     assert torch.equal(rollouts["none"].obs["policy"], labelled)
-    noise = (rollouts["sensor"].obs["policy"] - labelled)[:, :3].abs()  # tool position, std 2 mm in sensor
-    assert (noise > 0).all() and (noise < 0.05).all()
+    error = (rollouts["sensor"].obs["policy"] - labelled)[:, :3].abs()  # tool position, std 2 mm in sensor
+    assert (error > 0).all() and (error < 0.01).all()
 
 
 @pytest.mark.parametrize("key", ["rounds", "steps_per_round", "fit_steps", "mini_batch_size"])
