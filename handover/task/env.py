@@ -122,6 +122,7 @@ class HandoverEnv(VecEnv):
         self._log_sum = wp.zeros(len(ek.EPISODE_LOG_KEYS), dtype=wp.float32, device=dev)
         self._log_count = wp.zeros(len(ek.EPISODE_LOG_KEYS), dtype=wp.float32, device=dev)
         self._policy_obs = wp.zeros((n, POLICY_OBS_DIM), dtype=wp.float32, device=dev)
+        self._exact_policy_obs = wp.zeros_like(self._policy_obs)  # for exact_policy_observations()
         critic_dim = fk.CRITIC_FIXED_COLUMNS + len(HAND_JOINTS) + s
         self._critic_obs = wp.zeros((n, critic_dim), dtype=wp.float32, device=dev) if cfg.task.critic_obs else None
 
@@ -132,7 +133,6 @@ class HandoverEnv(VecEnv):
         )}  # fmt: skip
         if self._critic_obs is not None:
             self._t["critic"] = wp.to_torch(self._critic_obs)
-        self._exact_policy_obs = None  # allocated by the first exact_policy_observations()
         self._graph = None
         self._step_count = 0
         self.reset()
@@ -277,9 +277,7 @@ class HandoverEnv(VecEnv):
         self._evaluate_frames()
         f = self._frames
         launch_reset_reward_state(mask=scene.reset_mask, hand_distance=f.hand_distance, state=self._reward_state)
-        fk.launch_compute_policy_observations(frames=f, joint_q=scene.state.joint_q, hand=self._hand,
-                                              episode=self._episode, params=self._params, noise=self._noise,
-                                              obs=self._policy_obs)  # fmt: skip
+        self._compute_policy_observations(self._noise, self._policy_obs)
         if self._critic_obs is not None:
             fk.launch_compute_critic_observations(
                 body_q=scene.state.body_q, body_qd=scene.state.body_qd, joint_q=scene.state.joint_q, hand=self._hand,
@@ -288,6 +286,12 @@ class HandoverEnv(VecEnv):
                 target_distance=f.target_distance, episode_length=self._episode.length, params=self._params,
                 obs=self._critic_obs,
             )  # fmt: skip
+
+    def _compute_policy_observations(self, noise: fk.ObservationNoise, obs: wp.array) -> None:
+        """The 17 policy values of the current states, with ``noise``, into ``obs``."""
+        fk.launch_compute_policy_observations(frames=self._frames, joint_q=self.scene.state.joint_q,
+                                              hand=self._hand, episode=self._episode, params=self._params,
+                                              noise=noise, obs=obs)  # fmt: skip
 
     def _on_warp_stream(self, work) -> None:
         """Run ``work`` (Warp launches) ordered after torch's pending work and before torch's next."""
@@ -334,16 +338,8 @@ class HandoverEnv(VecEnv):
         For a teacher that labels what a noisy student saw (:mod:`handover.imitate`); without noise they
         equal ``policy``. Computed on demand, outside the captured step, so training pays nothing for it.
         """
-        if self._exact_policy_obs is None:
-            self._exact_policy_obs = wp.zeros_like(self._policy_obs)
-        exact = fk.ObservationNoise()  # all stds 0: the kernel then leaves every value bit-identical
-
-        def work() -> None:
-            fk.launch_compute_policy_observations(frames=self._frames, joint_q=self.scene.state.joint_q,
-                                                  hand=self._hand, episode=self._episode, params=self._params,
-                                                  noise=exact, obs=self._exact_policy_obs)  # fmt: skip
-
-        self._on_warp_stream(work)
+        no_noise = fk.ObservationNoise()  # all stds 0: the kernel then leaves every value bit-identical
+        self._on_warp_stream(lambda: self._compute_policy_observations(no_noise, self._exact_policy_obs))
         return wp.to_torch(self._exact_policy_obs).clone()
 
     def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
