@@ -1,0 +1,4 @@
+- sim=cpu
+- num_envs=64
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- scripted.grasp_shift=0.02
