@@ -12,7 +12,9 @@ defaults:
   - _self_
 
 seed: 0
-num_envs: ${agent.num_envs}             # worlds; null = the sim preset's (sim.num_envs)
+num_envs: ${agent.num_envs}             # worlds (per object); null = the sim preset's (sim.num_envs)
+objects: []           # conf/object presets trained together, one env of num_envs worlds each, by one policy
+                      # (e.g. [prism,cylinder]; handover/task/multi_object.py); empty: the `object` group alone
 max_iterations: ${agent.max_iterations} # learning iterations of the whole run, resumed ones included
 time_budget_s: null   # wall-clock budget [s]; the run stops after the iteration that exceeds it
 resume: null          # null | a run dir (its latest model_<it>.pt) | a checkpoint file

@@ -33,7 +33,6 @@ Nothing existing is overwritten.
 
 from __future__ import annotations
 
-import copy
 import json
 import logging
 from dataclasses import dataclass
@@ -133,22 +132,6 @@ def merged(rollouts: list[Rollout]) -> Rollout:
     return Rollout(**joined, rates={**rates, "episodes": episodes})
 
 
-def object_configs(cfg: DictConfig) -> dict[str, DictConfig]:
-    """Per object of ``cfg.objects`` (conf/object presets), ``cfg`` with that ``object`` group; ``cfg``
-    itself under its own object when the list is empty."""
-    from handover.sim.config import group_preset
-
-    if not cfg.objects:
-        return {cfg.object.name: cfg}
-    if len(set(cfg.objects)) < len(cfg.objects):
-        raise ValueError(f"objects={list(cfg.objects)} names an object twice")
-    configs = {}
-    for name in cfg.objects:
-        configs[name] = copy.deepcopy(cfg)
-        configs[name].object = group_preset("object", name)
-    return configs
-
-
 def fit(model: torch.nn.Module, obs: TensorDict, targets: torch.Tensor, *, steps: int, mini_batch_size: int,
         learning_rate: float, generator: torch.Generator) -> float:  # fmt: skip
     """Fit ``model(obs)`` (the actor's mean or the critic's value) to ``targets`` by mean squared error:
@@ -177,6 +160,7 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     from handover.runner import acting_runner, seed_everything, settle_sim
     from handover.scripted import ScriptedPolicy, receiver_from_config
     from handover.task import make_env
+    from handover.task.multi_object import object_configs
 
     for key in ("rounds", "steps_per_round", "fit_steps", "mini_batch_size"):
         if int(cfg[key]) < 1:

@@ -11,7 +11,7 @@ import torch
 from rsl_rl.models import MLPModel
 from tensordict import TensorDict
 
-from handover.imitate import Rollout, collect, discounted_returns, fit, merged, object_configs, run_imitation
+from handover.imitate import Rollout, collect, discounted_returns, fit, merged, run_imitation
 from handover.logging import read_metrics
 from handover.runner import acting_runner
 from handover.runner.checkpoints import read_checkpoint
@@ -88,26 +88,6 @@ def test_merged_keeps_every_sample_and_weights_rates_by_episodes():
     assert both.obs["policy"][:, 0].tolist() == [1.0] * 3 + [2.0] * 5
     assert both.labels.shape == (8, 9) and both.returns.tolist() == [1.0] * 3 + [2.0] * 5
     assert both.rates == {"success": pytest.approx(0.4), "drop": pytest.approx(0.4), "episodes": 5}
-
-
-def test_object_configs_swap_the_object_group_only():
-    cfg = compose_config(["objects=[cylinder,short_prism]", "num_envs=3"], "imitate")
-    configs = object_configs(cfg)
-    assert list(configs) == ["cylinder", "short_prism"]
-    for name, object_cfg in configs.items():
-        assert object_cfg.object == compose_config([f"object={name}"], "imitate").object
-        assert object_cfg.num_envs == 3 and object_cfg.scripted == cfg.scripted
-    assert cfg.object.name == "prism", "the caller's config is left alone"
-    assert list(object_configs(compose_config([], "imitate"))) == ["prism"]
-
-
-@pytest.mark.parametrize(("objects", "message"), [
-    ("[prism,sphere]", r"object 'sphere' is not one of cylinder, prism, short_cylinder, short_prism"),
-    ("[prism,prism]", r"objects=\['prism', 'prism'\] names an object twice"),
-])  # fmt: skip
-def test_object_configs_refuse_bad_lists(objects, message):
-    with pytest.raises(ValueError, match=message):
-        object_configs(compose_config([f"objects={objects}"], "imitate"))
 
 
 WORLDS, STEPS, EPISODE = 4, 45, 40

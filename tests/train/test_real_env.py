@@ -48,3 +48,29 @@ def test_trains_the_handover_env(tmp_path):
     levels = [read_checkpoint(run_dir / name)["infos"]["env"]["curriculum_level"] for name in checkpoint_files(run_dir)]
     assert levels == [0.6, 1.0]
     assert "it 1/1 | 16 env steps" in (run_dir / "train.log").read_text(), result.stderr[-2000:]
+
+
+@pytest.mark.slow
+def test_trains_several_objects_as_one_batch(tmp_path):
+    """objects=[...]: every object's worlds in the batch, each object's episode statistics of its own."""
+    run_dir = tmp_path / "run"
+    check_ok(
+        run_app(
+            "sim=cpu",
+            f"num_envs={NUM_ENVS}",
+            "objects=[prism,cylinder]",
+            f"agent.num_steps_per_env={NUM_STEPS_PER_ENV}",
+            "task.episode_length=4",
+            "task.bank_size=64",
+            "max_iterations=1",
+            f"hydra.run.dir={run_dir}",
+            timeout=900,
+        )
+    )
+    metrics = read_metrics(run_dir)
+    assert list(metrics["Performance"]["env_steps"]) == [2 * NUM_ENVS * NUM_STEPS_PER_ENV]
+    episode = metrics["Episode"]
+    for name in ("prism", "cylinder"):
+        assert episode[f"{name}/episode/timeout"][0] == pytest.approx(1.0), "4-step episodes all time out"
+    assert episode["episode/timeout"][0] == pytest.approx(1.0)
+    assert "training 4 worlds" in (run_dir / "train.log").read_text()
