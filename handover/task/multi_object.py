@@ -52,22 +52,21 @@ class MultiObjectEnv(VecEnv):
     def __init__(self, envs: dict[str, VecEnv]):
         if not envs:
             raise ValueError("MultiObjectEnv needs at least one object's env")
+        def signature(env: VecEnv) -> tuple:
+            return env.device, env.num_actions, env.max_episode_length, sorted(env.get_observations().keys())
+
         first = next(iter(envs.values()))
         for name, env in envs.items():
-            same = (env.device, env.num_actions, env.max_episode_length, set(env.get_observations().keys()))
-            expected = (first.device, first.num_actions, first.max_episode_length,
-                        set(first.get_observations().keys()))  # fmt: skip
-            if same != expected:
-                raise ValueError(f"object {name!r}: (device, actions, episode length, observation groups) {same} "
-                                 f"differ from the first object's {expected}")  # fmt: skip
+            if signature(env) != signature(first):
+                raise ValueError(f"object {name!r}: (device, actions, episode length, observation groups) "
+                                 f"{signature(env)} differ from the first object's {signature(first)}")  # fmt: skip
         self.envs = dict(envs)
         self.sizes = [env.num_envs for env in envs.values()]
         self.num_envs = sum(self.sizes)
         self.num_actions = first.num_actions
         self.max_episode_length = first.max_episode_length
         self.device = first.device
-        self.cfg = {name: dataclasses.asdict(env.cfg) if dataclasses.is_dataclass(env.cfg) else env.cfg
-                    for name, env in envs.items()}  # fmt: skip
+        self.cfg = {name: dataclasses.asdict(env.cfg) for name, env in envs.items()}  # the run's metrics store it
 
     @property
     def episode_length_buf(self) -> torch.Tensor:
