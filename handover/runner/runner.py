@@ -129,6 +129,8 @@ class HandoverRunner(OnPolicyRunner):
             :mod:`handover.imitate`, whose critic is rough.
         fixed_actor_normalizer: Keep the actor's observation normaliser at the statistics it starts
             with for the whole run (a warm start's: the states the imitation was fitted on).
+        restore_env_state: Whether :meth:`load` gives the env the checkpoint's env state (the curriculum
+            level): for resuming training, not for acting with the policy.
     """
 
     def __init__(
@@ -141,6 +143,7 @@ class HandoverRunner(OnPolicyRunner):
         deadline: float | None = None,
         critic_warmup_iterations: int = 0,
         fixed_actor_normalizer: bool = False,
+        restore_env_state: bool = True,
     ) -> None:
         if critic_warmup_iterations < 0:
             raise ValueError(f"critic_warmup_iterations={critic_warmup_iterations} must be >= 0")
@@ -150,6 +153,7 @@ class HandoverRunner(OnPolicyRunner):
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
         self.critic_warmup_iterations = critic_warmup_iterations
         self.fixed_actor_normalizer = fixed_actor_normalizer
+        self.restore_env_state = restore_env_state
         self.iteration_callbacks.append(self._end_critic_warmup)
         self._schedule_after_warmup = self.alg.schedule
         self.logger = ProgressLogger(
@@ -275,16 +279,18 @@ class HandoverRunner(OnPolicyRunner):
             )
         if "rng" in infos and self.gpu_global_rank == 0:
             set_rng_state(infos["rng"])
-        if "env" in infos and hasattr(self.env, "load_state_dict"):
+        if self.restore_env_state and "env" in infos and hasattr(self.env, "load_state_dict"):
             self.env.load_state_dict(infos["env"])
         return infos
 
 
 def acting_runner(agent_cfg: Any, env: VecEnv, device: str) -> HandoverRunner:
     """A runner of the ``agent`` config that writes nothing (no log dir): for acting with its policy
-    (``get_inference_policy``), freshly initialised or after ``load``, as evaluation and benchmarks do."""
+    (``get_inference_policy``), freshly initialised or after ``load``, as evaluation and benchmarks do.
+    Its ``load`` leaves the env's state alone: acting draws from the env as configured (an evaluation
+    from the whole giver box), whatever curriculum level the checkpoint's run had reached."""
     from omegaconf import OmegaConf
 
     train_cfg = runner_config(OmegaConf.create({"agent": agent_cfg, "save_interval": 0}),
                               env_steps_per_iteration=env.num_envs, metrics_file="unused.mcap")  # fmt: skip
-    return HandoverRunner(env, train_cfg, None, device)
+    return HandoverRunner(env, train_cfg, None, device, restore_env_state=False)

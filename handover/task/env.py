@@ -412,9 +412,13 @@ class HandoverEnv(VecEnv):
         """Env state a resumed run restores (saved in the checkpoints): the curriculum level."""
         return {"curriculum_level": self.curriculum_level}
 
-    def load_state_dict(self, state: dict[str, float]) -> None:
-        """Restore what :meth:`state_dict` returned; takes effect from the next resets."""
-        self._set_curriculum_level(float(state["curriculum_level"]))
+    def load_state_dict(self, state: dict) -> None:
+        """Restore what :meth:`state_dict` returned; takes effect from the next resets. From a multi-object
+        run's state (by object, :class:`~handover.task.multi_object.MultiObjectEnv`) this object's entry;
+        none there (the run did not train on it) keeps the configured start."""
+        state = state.get(self.cfg.object.name, state)
+        if "curriculum_level" in state:
+            self._set_curriculum_level(float(state["curriculum_level"]))
 
     # ------------------------------------------------------------------ inspection
     def task_views(self) -> dict[str, torch.Tensor]:

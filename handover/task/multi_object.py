@@ -116,12 +116,7 @@ class MultiObjectEnv(VecEnv):
         return {name: env.state_dict() for name, env in self.envs.items()}
 
     def load_state_dict(self, state: dict) -> None:
-        """Restore :meth:`state_dict`'s result: each object its own state, an object the state lacks keeping
-        its configured start; a single-object env's state (a run on one object resumed here) goes to every
-        object."""
-        by_object = bool(state) and all(isinstance(value, dict) for value in state.values())
-        for name, env in self.envs.items():
-            if not by_object:
-                env.load_state_dict(state)
-            elif name in state:
-                env.load_state_dict(state[name])
+        """Restore :meth:`state_dict`'s result: each object its own entry (an object without one keeps its
+        configured start); a single-object run's state (resumed here) goes to every object."""
+        for env in self.envs.values():
+            env.load_state_dict(state)

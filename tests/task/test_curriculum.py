@@ -100,3 +100,23 @@ def test_bad_curriculum_fails_clearly(edit, message):
     cfg["curriculum"] = {"name": "giver_box", **edit}
     with pytest.raises(ValueError, match=message):
         env_config(cfg)
+
+
+def test_a_multi_object_state_gives_this_object_its_own_level(env):
+    env.load_state_dict({"prism": {"curriculum_level": 0.3}, "cylinder": {"curriculum_level": 0.7}})
+    assert env.curriculum_level == pytest.approx(0.3)
+    env.load_state_dict({"cylinder": {"curriculum_level": 0.7}})  # a run that did not train on the prism
+    assert env.curriculum_level == pytest.approx(0.3)
+
+
+def test_acting_with_a_checkpoint_keeps_the_configured_level(env, tmp_path):
+    """Evaluation loads through the acting runner: it draws from the whole box, whatever the run reached."""
+    from handover.runner import acting_runner
+    from handover.sim.config import compose_config
+
+    agent = compose_config([]).agent
+    env.load_state_dict({"curriculum_level": 0.4})
+    acting_runner(agent, env, "cpu").save(str(tmp_path / "model.pt"))
+    env.load_state_dict({"curriculum_level": 1.0})
+    acting_runner(agent, env, "cpu").load(str(tmp_path / "model.pt"))
+    assert env.curriculum_level == 1.0
