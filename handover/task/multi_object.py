@@ -52,6 +52,7 @@ class MultiObjectEnv(VecEnv):
     def __init__(self, envs: dict[str, VecEnv]):
         if not envs:
             raise ValueError("MultiObjectEnv needs at least one object's env")
+
         def signature(env: VecEnv) -> tuple:
             return env.device, env.num_actions, env.max_episode_length, sorted(env.get_observations().keys())
 
