@@ -1,5 +1,6 @@
 """Several objects as one RSL-RL ``VecEnv``: one :class:`~handover.task.env.HandoverEnv` per object,
-their worlds side by side (``objects=[prism,cylinder,...]`` in ``handover.train`` and ``handover.imitate``).
+their worlds side by side (``objects=[prism,cylinder,...]`` in ``handover.train``). :func:`object_configs`,
+the per-object configs, also serves ``handover.imitate``, which keeps one env per object for its experts.
 
 The policy sees no object identity (the 17 policy observations are the same for every object), so one
 actor trained here must find actions that serve every object. Each object's env keeps its own scene,
