@@ -9,6 +9,7 @@ defaults:
   - curriculum: none
   - task: default
   - agent: default
+  - scripted: default          # the expert of expert.coef
   - _self_
 
 seed: 0
@@ -20,6 +21,9 @@ time_budget_s: null   # wall-clock budget [s]; the run stops after the iteration
 resume: null          # null | a run dir (its latest model_<it>.pt) | a checkpoint file
 save_interval: 100    # checkpoint every this many iterations, and after the last one
 critic_warmup_iterations: 0  # the run's first iterations in which only the critic learns (for resume=<imitation.pt>)
+expert:               # the scripted receiver beside PPO (handover/runner/expert_ppo.py, docs/training.md)
+  coef: 0.0           # weight of its actions' negative log-likelihood under the actor, added to PPO's loss; 0: plain PPO
+  decay: 1.0          # the weight's factor per iteration (DAPG's lambda_1), in (0, 1]
 fixed_actor_normalizer: false  # true: the actor's observation normaliser keeps the statistics it starts with (a warm start's)
 device: null          # torch device of the policy; null = the env's device
 env_factory: handover.task:make_env   # "module:function" that builds the VecEnv from this config

@@ -12,6 +12,7 @@ each world's first episode. Overrides are Hydra overrides of ``conf/imitate.yaml
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -170,6 +171,18 @@ class ScriptedPolicy:
 
     def __call__(self, obs: torch.Tensor) -> torch.Tensor:
         return self.controller.act(obs, self._hand_in_tool, self._target, **self._steps)
+
+
+def scripted_labels(env, controller: ScriptedReceiver | None = None) -> Callable[[], torch.Tensor]:
+    """The scripted receiver's actions for the current states of all worlds of ``env`` (a ``HandoverEnv``, or a
+    ``MultiObjectEnv``: one :class:`ScriptedPolicy` per object's env), for
+    :class:`~handover.runner.expert_ppo.ExpertGuidedPPO`. Like :mod:`handover.imitate`'s expert it sees the
+    exact observations: under ``obs_noise`` it labels what a noise-free receiver would do."""
+    from handover.task.multi_object import MultiObjectEnv
+
+    envs = list(env.envs.values()) if isinstance(env, MultiObjectEnv) else [env]
+    policies = [(object_env, ScriptedPolicy(object_env, controller)) for object_env in envs]
+    return lambda: torch.cat([policy(object_env.exact_policy_observations()) for object_env, policy in policies])
 
 
 def run_scripted(env, controller: ScriptedReceiver | None = None, on_step=None) -> dict[str, float]:

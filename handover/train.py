@@ -78,6 +78,10 @@ def train(cfg: DictConfig) -> None:
                                 critic_warmup_iterations=cfg.critic_warmup_iterations,
                                 fixed_actor_normalizer=cfg.fixed_actor_normalizer)  # fmt: skip
         runner.add_git_repo_to_log(str(REPO_DIR))
+        if cfg.expert.coef != 0:  # runner_config chose ExpertGuidedPPO
+            from handover.scripted import receiver_from_config, scripted_labels
+
+            runner.alg.expert = scripted_labels(env, receiver_from_config(cfg))
         if checkpoint is not None:
             runner.load(str(checkpoint))
             saved_at = runner.current_learning_iteration  # None: saved before any iteration (handover.imitate)

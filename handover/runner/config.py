@@ -15,6 +15,8 @@ log = logging.getLogger(__name__)
 CPU_PRESET = CONF_DIR / "sim" / "cpu.yaml"
 APP_ONLY_AGENT_KEYS = ("num_envs", "max_iterations")
 """Keys of ``conf/agent/*.yaml`` read by the app; the rest is RSL-RL's ``train_cfg``."""
+EXPERT_GUIDED_PPO = "handover.runner.expert_ppo:ExpertGuidedPPO"
+"""The algorithm of a training with ``expert.coef`` != 0, in place of RSL-RL's PPO."""
 
 
 def settle_sim(cfg: DictConfig) -> None:
@@ -53,7 +55,8 @@ def runner_config(cfg: DictConfig, *, env_steps_per_iteration: int, metrics_file
     """Return a fresh RSL-RL 6.1.0 ``train_cfg`` (plain dict) for one ``OnPolicyRunner``.
 
     Args:
-        cfg: The composed app config; ``cfg.agent`` minus the app-only keys is the runner config.
+        cfg: The composed app config; ``cfg.agent`` minus the app-only keys is the runner config, its
+            algorithm :data:`EXPERT_GUIDED_PPO` with ``cfg.expert``'s weights where ``expert.coef`` != 0.
         env_steps_per_iteration: ``num_envs * num_steps_per_env``, for the metrics' env-step axis.
         metrics_file: The metrics file to create in the run dir (``next_metrics_file_name``).
     """
@@ -61,6 +64,14 @@ def runner_config(cfg: DictConfig, *, env_steps_per_iteration: int, metrics_file
     assert isinstance(train_cfg, dict)
     for key in APP_ONLY_AGENT_KEYS:
         train_cfg.pop(key, None)
+    expert = cfg.get("expert")
+    if expert is not None and float(expert.coef) != 0:
+        algorithm = train_cfg["algorithm"]
+        if algorithm["class_name"] != "PPO":
+            raise ValueError(f"expert.coef={expert.coef} guides RSL-RL's PPO, not agent.algorithm.class_name="
+                             f"{algorithm['class_name']}")  # fmt: skip
+        algorithm.update(class_name=EXPERT_GUIDED_PPO, expert_coef=float(expert.coef),
+                         expert_decay=float(expert.decay))  # fmt: skip
     train_cfg["save_interval"] = cfg.save_interval
     train_cfg["logger"] = {
         "class_name": "handover.logging:McapLogWriter",
