@@ -68,7 +68,7 @@ class ExpertGuidedPPO(PPO):
         losses, stats = super().update()
         self.expert_updates += 1
         losses["expert"] = float(torch.stack(self._expert_losses).mean()) if self._expert_losses else 0.0
-        stats["expert_weight"] = weight
+        stats["Expert/weight"] = weight
         return losses, stats
 
     def _add_expert_gradient(self, optimizer, args, kwargs) -> None:

@@ -159,3 +159,22 @@ def test_bad_scripted_config_fails_clearly(override, message):
 
     with pytest.raises(ValueError, match=message):
         receiver_from_config(compose_config([override], "imitate"))
+
+
+def test_scripted_labels_give_each_object_its_own_expert():
+    """A MultiObjectEnv's labels are each object's ScriptedPolicy on that object's exact observations, in the
+    batch's world order, and they stay so as the worlds move apart."""
+    from handover.scripted import ScriptedPolicy, scripted_labels
+    from handover.task import make_env
+    from handover.task.multi_object import MultiObjectEnv
+
+    envs = {name: make_env(env_cfg(num_envs=2, seed=3, object_name=name)) for name in ("prism", "cylinder")}
+    multi = MultiObjectEnv(envs)
+    labels = scripted_labels(multi)
+    policies = [(env, ScriptedPolicy(env)) for env in envs.values()]
+    for _ in range(3):
+        expected = torch.cat([policy(env.exact_policy_observations()) for env, policy in policies])
+        got = labels()
+        assert got.shape == (multi.num_envs, multi.num_actions)
+        assert torch.equal(got, expected)
+        multi.step(got)

@@ -74,3 +74,28 @@ def test_trains_several_objects_as_one_batch(tmp_path):
         assert episode[f"{name}/episode/timeout"][0] == pytest.approx(1.0), "4-step episodes all time out"
     assert episode["episode/timeout"][0] == pytest.approx(1.0)
     assert "training 4 worlds" in (run_dir / "train.log").read_text()
+
+
+@pytest.mark.slow
+def test_trains_beside_the_scripted_expert(tmp_path):
+    """expert.coef: the scripted receiver labels every rollout state of the real env; its term is logged
+    (``Loss/expert``, ``Expert/weight`` decaying) and the checkpoint counts the updates."""
+    run_dir = tmp_path / "run"
+    check_ok(
+        run_app(
+            "sim=cpu",
+            f"num_envs={NUM_ENVS}",
+            f"agent.num_steps_per_env={NUM_STEPS_PER_ENV}",
+            "task.bank_size=64",
+            "max_iterations=2",
+            "expert.coef=0.1",
+            "expert.decay=0.5",
+            f"hydra.run.dir={run_dir}",
+            timeout=900,
+        )
+    )
+    metrics = read_metrics(run_dir)
+    assert list(metrics["Expert"]["weight"]) == pytest.approx([0.1, 0.05])
+    # a fresh actor (std 1): -log pi >= 4.5 log(2 pi) = 8.3 over 9 actions, more the farther the expert's actions
+    assert all(loss > 8.0 for loss in metrics["Loss"]["expert"])
+    assert read_checkpoint(run_dir / "model_1.pt")["expert_updates"] == 2
