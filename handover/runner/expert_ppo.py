@@ -10,9 +10,10 @@ labels, Ross et al. 2011), and at every optimiser step of PPO's update the gradi
 
     expert_weight * -mean(log pi(expert action | state))
 
-over a random mini-batch of the rollout is added to PPO's own, ``expert_weight = coef * decay**k`` after
-``k`` updates (counted on across a resume). The log-likelihood, not a squared error, puts the term on
-PPO's scale: both are gradients of log pi, divided by the same action std.
+over a random mini-batch of the rollout is added to PPO's own gradient of the actor's mean (the action std
+is PPO's alone), ``expert_weight = coef * decay**k`` after ``k`` updates (counted on across a resume). The
+log-likelihood, not a squared error, puts the term on PPO's scale: both are gradients of log pi, divided by
+the same action std.
 """
 
 from __future__ import annotations
@@ -73,9 +74,14 @@ class ExpertGuidedPPO(PPO):
 
     def _add_expert_gradient(self, optimizer, args, kwargs) -> None:
         """Before each of PPO's optimiser steps: add the expert term's gradient (clipped to PPO's
-        ``max_grad_norm``, as PPO's own) to the actor's trainable parameters; none while the actor is held
-        (the runner's critic warm-up)."""
-        params = [p for p in self._raw_actor.parameters() if p.requires_grad]
+        ``max_grad_norm``, as PPO's own) to the trainable parameters of the actor's mean; none while the actor
+        is held (the runner's critic warm-up).
+
+        The action std is left to PPO: the likelihood would pull it towards the actor's distance from the
+        expert's actions, and in a CPU run it did, from 0.05 to 0.078 where plain PPO's fell to 0.045, the
+        rollouts the noisier for it (docs/benchmarks.md, "The scripted receiver beside PPO")."""
+        params = [p for name, p in self._raw_actor.named_parameters()
+                  if p.requires_grad and not name.startswith("distribution.")]  # fmt: skip
         if not params:
             return
         samples = self.storage.num_envs * self.storage.num_transitions_per_env

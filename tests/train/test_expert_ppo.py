@@ -50,7 +50,8 @@ def test_expert_coef_selects_the_guided_ppo_and_zero_keeps_rsl_rls():
 
 def test_expert_gradient_is_the_weighted_log_likelihood_gradient(tmp_path):
     """After a rollout, the hook adds exactly weight * grad(-mean log pi(expert action)) over its mini-batch
-    (recomputed here in float64 from the same draw) to the actor's gradients, and nothing to the critic's."""
+    (recomputed here in float64 from the same draw) to the gradients of the actor's mean, and nothing to its
+    std's or the critic's."""
     runner = build(tmp_path, "expert.coef=0.003", "expert.decay=0.5", "agent.algorithm.num_mini_batches=2")
     alg = runner.alg
     alg.expert_updates = 1  # weight 0.0015: far below clipping
@@ -63,7 +64,7 @@ def test_expert_gradient_is_the_weighted_log_likelihood_gradient(tmp_path):
     alg.optimizer.zero_grad(set_to_none=True)
     torch.manual_seed(7)
     alg._add_expert_gradient(alg.optimizer, (), {})
-    got = {name: p.grad.clone() for name, p in actor.named_parameters()}
+    got = {name: torch.zeros_like(p) if p.grad is None else p.grad.clone() for name, p in actor.named_parameters()}
     assert all(p.grad is None for p in alg.critic.parameters())
 
     torch.manual_seed(7)
@@ -74,11 +75,11 @@ def test_expert_gradient_is_the_weighted_log_likelihood_gradient(tmp_path):
     std = reference.distribution.std_param
     labels = alg.expert_actions.flatten(0, 1)[batch].double()
     nll = -torch.distributions.Normal(mean, std).log_prob(labels).sum(-1).mean()
-    expected = torch.autograd.grad(0.0015 * nll, list(reference.parameters()), allow_unused=True)
-    for (name, _), want in zip(reference.named_parameters(), expected, strict=True):
-        want = torch.zeros_like(got[name], dtype=torch.float64) if want is None else want
-        torch.testing.assert_close(got[name].double(), want, rtol=1e-4, atol=1e-9, msg=name)
-    assert any(g.abs().sum() > 0 for g in got.values())
+    mean_params = {name: p for name, p in reference.named_parameters() if not name.startswith("distribution.")}
+    expected = torch.autograd.grad(0.0015 * nll, list(mean_params.values()))
+    for name, want in zip(mean_params, expected, strict=True):
+        torch.testing.assert_close(got.pop(name).double(), want, rtol=1e-4, atol=1e-9, msg=name)
+    assert list(got) == ["distribution.std_param"] and not got["distribution.std_param"].any(), "the std is PPO's alone"
 
 
 def test_expert_pulls_the_actor_where_plain_ppo_does_not(tmp_path):
