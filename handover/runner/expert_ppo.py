@@ -48,8 +48,7 @@ class ExpertGuidedPPO(PPO):
         self.expert_coef, self.expert_decay = float(expert_coef), float(expert_decay)
         self.expert: ExpertLabels | None = None
         self.expert_updates = 0
-        storage = self.storage
-        self.expert_actions = torch.zeros_like(storage.actions)  # (steps, envs, actions), filled as the rollout runs
+        self.expert_actions = torch.zeros_like(self.storage.actions)  # (steps, envs, actions), filled by act()
         self._expert_losses: list[torch.Tensor] = []
         self.optimizer.register_step_pre_hook(self._add_expert_gradient)
 
@@ -78,7 +77,7 @@ class ExpertGuidedPPO(PPO):
         is held (the runner's critic warm-up).
 
         The action std is left to PPO: the likelihood would pull it towards the actor's distance from the
-        expert's actions, and in a CPU run it did, from 0.05 to 0.078 where plain PPO's fell to 0.045, the
+        expert's actions, and in two CPU runs it did, from 0.05 to 0.077-0.081 where plain PPO's fell to 0.045, the
         rollouts the noisier for it (docs/benchmarks.md, "The scripted receiver beside PPO")."""
         params = [p for name, p in self._raw_actor.named_parameters()
                   if p.requires_grad and not name.startswith("distribution.")]  # fmt: skip
