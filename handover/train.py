@@ -57,6 +57,7 @@ def train(cfg: DictConfig) -> None:
         settle_rank,
         settle_sim,
     )
+    from handover.runner.expert_ppo import ExpertGuidedPPO
 
     rank = Rank.from_env()
     run_dir = Path(HydraConfig.get().runtime.output_dir)
@@ -78,7 +79,7 @@ def train(cfg: DictConfig) -> None:
                                 critic_warmup_iterations=cfg.critic_warmup_iterations,
                                 fixed_actor_normalizer=cfg.fixed_actor_normalizer)  # fmt: skip
         runner.add_git_repo_to_log(str(REPO_DIR))
-        if cfg.expert.coef != 0:  # runner_config chose ExpertGuidedPPO
+        if isinstance(runner.alg, ExpertGuidedPPO):  # runner_config chose it for expert.coef != 0
             from handover.scripted import receiver_from_config, scripted_labels
 
             runner.alg.expert = scripted_labels(env, receiver_from_config(cfg))
