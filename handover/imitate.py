@@ -139,10 +139,11 @@ def fit(model: torch.nn.Module, obs: TensorDict, targets: torch.Tensor, *, steps
 
     A fixed number of steps, not of passes over the data, keeps a round's cost the same on 64 CPU worlds
     and 4,096 GPU ones."""
+    from handover.runner.expert_ppo import mean_parameters
+
     device = model_device(model)
     obs, targets = obs.to(device), targets.to(device).reshape(len(targets), -1)
-    params = [p for name, p in model.named_parameters() if not name.startswith("distribution.")]
-    optimizer = torch.optim.Adam(params, lr=learning_rate)
+    optimizer = torch.optim.Adam(mean_parameters(model), lr=learning_rate)
     losses = []
     for _ in range(steps):
         batch = torch.randint(len(targets), (mini_batch_size,), generator=generator).to(device)

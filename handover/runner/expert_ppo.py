@@ -23,6 +23,13 @@ from collections.abc import Callable
 import torch
 from rsl_rl.algorithms import PPO
 
+
+def mean_parameters(model: torch.nn.Module) -> list[torch.nn.Parameter]:
+    """The trainable parameters of a model's output (its mean), without its distribution's (the action std,
+    RSL-RL's ``distribution.std_param``): what fitting the mean to targets may change."""
+    return [p for name, p in model.named_parameters() if p.requires_grad and not name.startswith("distribution.")]
+
+
 ExpertLabels = Callable[[], torch.Tensor]
 """The expert's actions (num_envs, num_actions) for the env's current states (before the step)."""
 
@@ -77,10 +84,9 @@ class ExpertGuidedPPO(PPO):
         is held (the runner's critic warm-up).
 
         The action std is left to PPO: the likelihood would pull it towards the actor's distance from the
-        expert's actions, and in two CPU runs it did, from 0.05 to 0.077-0.081 where plain PPO's fell to 0.045, the
-        rollouts the noisier for it (docs/benchmarks.md, "The scripted receiver beside PPO")."""
-        params = [p for name, p in self._raw_actor.named_parameters()
-                  if p.requires_grad and not name.startswith("distribution.")]  # fmt: skip
+        expert's actions, and in two CPU runs it did, from 0.05 to 0.077-0.081 where plain PPO's fell to
+        0.045, the rollouts the noisier for it (docs/benchmarks.md, "The scripted receiver beside PPO")."""
+        params = mean_parameters(self._raw_actor)
         if not params:
             return
         samples = self.storage.num_envs * self.storage.num_transitions_per_env
