@@ -15,11 +15,10 @@ import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 
-import numpy as np
 import torch
 from omegaconf import DictConfig
-from scipy.spatial.transform import Rotation
 
+from handover import rotations as rot
 from handover.sim.config import node_to
 
 APPROACH, CLOSE, CARRY = range(3)
@@ -91,60 +90,63 @@ class ScriptedReceiver:
 
     def act(self, obs: torch.Tensor, hand_in_tool: torch.Tensor, target: torch.Tensor, *, translation_step: float,
             rotation_step: float) -> torch.Tensor:  # fmt: skip
-        """Actions (N, 9) from the policy observations (N, 17); ``hand_in_tool``, ``target``: (p, q xyzw)."""
-        tool_p, tool_r = _pose_from_obs(obs[:, 0:7])
-        grasp_p, grasp_r = _pose_from_obs(obs[:, 7:14])
-        synergies = obs[:, 14:17].cpu().numpy()
-        offset = hand_in_tool[:3].cpu().numpy()
-        in_tool_r = Rotation.from_quat(hand_in_tool[3:].cpu().numpy())
-        hand_p, hand_r = tool_p + tool_r.apply(offset), tool_r * in_tool_r
+        """Actions (N, 9) from the policy observations (N, 17); ``hand_in_tool``, ``target``: (p, q xyzw).
+
+        In float64 torch on the observations' device: labelling every rollout state beside PPO
+        (``expert.coef``) costs no copy to the host."""
+        obs = obs.double()
+        tool_p, tool_q = _pose_from_obs(obs[:, 0:7])
+        grasp_p, grasp_q = _pose_from_obs(obs[:, 7:14])
+        synergies = obs[:, 14:17]
+        hand_in_tool = hand_in_tool.to(obs).unsqueeze(0)
+        offset, in_tool_q = hand_in_tool[:, :3], rot.normalize(hand_in_tool[:, 3:])
+        hand_p, hand_q = tool_p + rot.quat_apply(tool_q, offset), rot.quat_mul(tool_q, in_tool_q)
 
         # Where the hand frame closes, on its x: back along the fingers by finger_shift, the object nearer their roots.
-        aim_p = grasp_p + grasp_r.apply([0.0, self.grasp_shift, -self.finger_shift])
-        hand_in_grasp = grasp_r.inv().apply(hand_p - aim_p)
-        misalignment = np.maximum(np.linalg.norm(hand_in_grasp[:, 1:], axis=1) / self.position_tolerance,
-                                  (grasp_r.inv() * hand_r).magnitude() / self.rotation_tolerance)  # fmt: skip
+        aim_p = grasp_p + rot.quat_apply(grasp_q, obs.new_tensor([[0.0, self.grasp_shift, -self.finger_shift]]))
+        grasp_inv = rot.quat_conj(grasp_q)
+        hand_in_grasp = rot.quat_apply(grasp_inv, hand_p - aim_p)
+        off_axis = torch.linalg.vector_norm(hand_in_grasp[:, 1:], dim=1) / self.position_tolerance
+        turned = rot.quat_angle(rot.quat_mul(grasp_inv, hand_q)) / self.rotation_tolerance
+        misalignment = torch.maximum(off_axis, turned)
         phase = self._phase(hand_in_grasp, misalignment, synergies)
-        depth = np.clip((1.0 + self.funnel_width - misalignment) / self.funnel_width, 0.0, 1.0)
-        goal_p, goal_r = self._hand_goal(phase, depth, hand_p, aim_p, grasp_p, grasp_r,
-                                         target.cpu().double().numpy())
+        depth = ((1.0 + self.funnel_width - misalignment) / self.funnel_width).clamp(0.0, 1.0)
+        goal_p, goal_q = self._hand_goal(phase, depth, hand_p, aim_p, grasp_p, grasp_q, target.to(obs))
 
         # Tool goal: the hand goal composed with the inverse of the fixed hand frame in the tool frame.
-        tool_goal_r = goal_r * in_tool_r.inv()
-        dp = tool_r.inv().apply(goal_p - tool_goal_r.apply(offset) - tool_p)
-        dr = (tool_r.inv() * tool_goal_r).as_euler("xyz")
-        arm = torch.as_tensor(np.concatenate([dp / translation_step, dr / rotation_step], axis=1), device=obs.device)
-        arm = (self.gain * arm.float()).clamp(-1.0, 1.0)
-        phase = torch.as_tensor(phase, device=obs.device)
+        tool_goal_q = rot.quat_mul(goal_q, rot.quat_conj(in_tool_q))
+        tool_inv = rot.quat_conj(tool_q)
+        dp = rot.quat_apply(tool_inv, goal_p - rot.quat_apply(tool_goal_q, offset) - tool_p)
+        dr = rot.euler_xyz(rot.quat_mul(tool_inv, tool_goal_q))
+        arm = (self.gain * torch.cat([dp / translation_step, dr / rotation_step], dim=1).float()).clamp(-1.0, 1.0)
         arm[phase == CLOSE] = 0.0  # hold still while the fingers close
         arm[phase == CARRY] *= self.carry_speed
-        preshaping = (phase == APPROACH).unsqueeze(1) & (obs[:, 14:17] < torch.tensor(self.preshape, device=obs.device))
+        preshaping = (phase == APPROACH).unsqueeze(1) & (synergies < obs.new_tensor(self.preshape))
         close = ((phase != APPROACH).unsqueeze(1) | preshaping).float()
         return torch.cat([arm, close], dim=1)
 
-    def _phase(self, hand_in_grasp: np.ndarray, misalignment: np.ndarray, synergies: np.ndarray) -> np.ndarray:
+    def _phase(self, hand_in_grasp: torch.Tensor, misalignment: torch.Tensor, synergies: torch.Tensor) -> torch.Tensor:
         """APPROACH, CLOSE or CARRY per world, from the hand frame in the grasp frame, its misalignment (in
         tolerances) and the synergy means."""
-        phase = np.full(len(synergies), APPROACH)
-        off_grasp_point = np.linalg.norm(hand_in_grasp - [-self.grasp_standoff, 0.0, 0.0], axis=1)
+        phase = torch.full_like(misalignment, APPROACH, dtype=torch.int64)
+        grasp_point = hand_in_grasp.new_tensor([-self.grasp_standoff, 0.0, 0.0])
+        off_grasp_point = torch.linalg.vector_norm(hand_in_grasp - grasp_point, dim=1)
         ready = (off_grasp_point < self.close_tolerance) & (misalignment <= 1.0)
         phase[ready | (synergies[:, 0] > self.closing_flexion)] = CLOSE
         phase[(synergies[:, 0] >= self.closed_flexion) & (synergies[:, 1] >= self.settled_flexion)] = CARRY
         return phase
 
-    def _hand_goal(self, phase: np.ndarray, depth: np.ndarray, hand_p: np.ndarray, aim_p: np.ndarray,
-                   grasp_p: np.ndarray, grasp_r: Rotation, target: np.ndarray) -> tuple:  # fmt: skip
-        """Hand frame goal: on the x axis (the palm normal) through ``aim_p`` with the grasp frame's
+    def _hand_goal(self, phase: torch.Tensor, depth: torch.Tensor, hand_p: torch.Tensor, aim_p: torch.Tensor,
+                   grasp_p: torch.Tensor, grasp_q: torch.Tensor, target: torch.Tensor) -> tuple:  # fmt: skip
+        """Hand frame goal (p, q xyzw): on the x axis (the palm normal) through ``aim_p`` with the grasp frame's
         orientation, from the pre-grasp point (depth 0) to the grasp point (depth 1); carrying, where the
         grasp frame reaches the target (the object may sit off the hand frame after the giver let go)."""
-        normal = grasp_r.apply([1.0, 0.0, 0.0])
+        normal = rot.quat_apply(grasp_q, grasp_q.new_tensor([[1.0, 0.0, 0.0]]))
         behind = self.grasp_standoff + (1.0 - depth) * (self.pre_grasp_distance - self.grasp_standoff)
-        goal_p = aim_p - behind[:, None] * normal
-        goal_q = grasp_r.as_quat()
-        carry = phase == CARRY
-        goal_p[carry] = target[carry, :3] + (hand_p - grasp_p)[carry]
-        goal_q[carry] = target[carry, 3:]
-        return goal_p, Rotation.from_quat(goal_q)
+        carry = (phase == CARRY).unsqueeze(1)
+        goal_p = torch.where(carry, target[:, :3] + hand_p - grasp_p, aim_p - behind.unsqueeze(1) * normal)
+        goal_q = torch.where(carry, rot.normalize(target[:, 3:]), grasp_q)
+        return goal_p, goal_q
 
 
 def receiver_from_config(cfg: DictConfig) -> ScriptedReceiver:
@@ -152,10 +154,9 @@ def receiver_from_config(cfg: DictConfig) -> ScriptedReceiver:
     return node_to(ScriptedReceiver, cfg.scripted)
 
 
-def _pose_from_obs(obs: torch.Tensor) -> tuple:
-    """(positions (N, 3), Rotation) from observation columns (p, q wxyz)."""
-    values = obs.cpu().double().numpy()
-    return values[:, :3].copy(), Rotation.from_quat(values[:, [4, 5, 6, 3]])
+def _pose_from_obs(obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """(positions (N, 3), unit quaternions (N, 4) xyzw) from observation columns (p, q wxyz)."""
+    return obs[:, :3], rot.normalize(obs[:, [4, 5, 6, 3]])
 
 
 class ScriptedPolicy:
@@ -222,9 +223,10 @@ def run_scripted(env, controller: ScriptedReceiver | None = None, on_step=None) 
 
 def _relative(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """Pose b in frame a, both (p, q xyzw)."""
-    ra, rb = Rotation.from_quat(a[3:].cpu().numpy()), Rotation.from_quat(b[3:].cpu().numpy())
-    p = ra.inv().apply((b[:3] - a[:3]).cpu().numpy())
-    return torch.tensor([*p, *(ra.inv() * rb).as_quat()], dtype=torch.float64)
+    a, b = a.double().unsqueeze(0), b.double().unsqueeze(0)
+    a_inv = rot.quat_conj(rot.normalize(a[:, 3:]))
+    p, q = rot.quat_apply(a_inv, b[:, :3] - a[:, :3]), rot.quat_mul(a_inv, rot.normalize(b[:, 3:]))
+    return torch.cat([p, q], dim=1)[0]
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -10,20 +10,9 @@ import math
 
 import torch
 
+from handover import rotations
 from handover.kernels.config import CONTACT_WEIGHT_SCALE, RewardConfig
-
-
-def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    """Hamilton product of (N, 4) xyzw quaternions."""
-    av, aw = a[:, :3], a[:, 3:]
-    bv, bw = b[:, :3], b[:, 3:]
-    v = aw * bv + bw * av + torch.linalg.cross(av, bv, dim=1)
-    w = aw * bw - (av * bv).sum(dim=1, keepdim=True)
-    return torch.cat([v, w], dim=1)
-
-
-def quat_conj(q: torch.Tensor) -> torch.Tensor:
-    return torch.cat([-q[:, :3], q[:, 3:]], dim=1)
+from handover.rotations import quat_conj, quat_mul
 
 
 def dq_distance(ta, qa, tb, qb, combine: str):
@@ -44,20 +33,9 @@ def dq_distance(ta, qa, tb, qb, combine: str):
 
 
 def euler_xyz(q: torch.Tensor, euler_range: str) -> torch.Tensor:
-    """Extrinsic XYZ Euler angles (roll, pitch, yaw) of (N, 4) xyzw quaternions."""
-    x, y, z, w = q.unbind(1)
-    r00 = w * w + x * x - y * y - z * z
-    r10 = 2.0 * (x * y + w * z)
-    r20 = 2.0 * (x * z - w * y)
-    r21 = 2.0 * (y * z + w * x)
-    r22 = w * w - x * x - y * y + z * z
-    e = torch.stack(
-        [torch.atan2(r21, r22), torch.atan2(-r20, torch.sqrt(r00 * r00 + r10 * r10)), torch.atan2(r10, r00)],
-        1,
-    )
-    if euler_range == "two_pi":
-        e = torch.remainder(e, 2.0 * math.pi)
-    return e
+    """Extrinsic XYZ Euler angles (roll, pitch, yaw) of (N, 4) xyzw quaternions, in ``euler_range``."""
+    e = rotations.euler_xyz(q)
+    return torch.remainder(e, 2.0 * math.pi) if euler_range == "two_pi" else e
 
 
 def pose_distance(ta, qa, tb, qb, cfg: RewardConfig):
@@ -68,8 +46,7 @@ def pose_distance(ta, qa, tb, qb, cfg: RewardConfig):
     if cfg.distance == "euler":
         rot = torch.linalg.vector_norm(euler_xyz(qa, cfg.euler_range) - euler_xyz(qb, cfg.euler_range), dim=1)
         return cfg.psi * trans + cfg.mu * rot, trans, rot
-    r = quat_mul(quat_conj(qa), qb)
-    theta = 2.0 * torch.atan2(torch.linalg.vector_norm(r[:, :3], dim=1), r[:, 3].abs())
+    theta = rotations.quat_angle(quat_mul(quat_conj(qa), qb))
     return cfg.psi * trans + cfg.beta * theta, trans, theta
 
 

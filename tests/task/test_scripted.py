@@ -5,8 +5,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 import torch
+from reference.scripted_ref import scripted_actions
+from scipy.spatial.transform import Rotation
 
 from ._helpers import env_cfg
 
@@ -92,6 +95,40 @@ def test_finger_shift_closes_with_the_object_nearer_the_fingers():
     assert actions[1, 2] < -0.3 and actions[1, 6:].abs().max() < 1e-6  # back along the fingers, hand at the preshape
     unshifted = ScriptedReceiver().act(obs[2:], HAND_IS_TOOL, target[2:], **STEPS)
     torch.testing.assert_close(actions[2:], unshifted)
+
+
+@pytest.mark.parametrize("shifts", [(0.0, 0.0), (0.02, 0.01)])
+def test_scripted_receiver_matches_its_float64_numpy_reference(shifts):
+    """On random poses around a random grasp frame, in all three phases, with any hand frame in the tool frame
+    and non-unit observed quaternions (observation noise), the torch receiver gives the reference's actions."""
+    from handover.scripted import ScriptedReceiver
+
+    rng = np.random.default_rng(7)
+    n = 600
+    receiver = ScriptedReceiver(grasp_shift=shifts[0], finger_shift=shifts[1])
+    grasp = Rotation.random(n, random_state=1)
+    grasp_p = rng.uniform(-0.5, 0.5, (n, 3))
+    # Hands from a few millimetres to a pre-grasp distance off the grasp point, turned up to 0.3 rad.
+    hand_p = grasp_p + grasp.apply([-receiver.grasp_standoff, 0.0, 0.0]) + rng.normal(0.0, 0.02, (n, 3)) * rng.choice(
+        [0.1, 1.0, 3.0], (n, 1))
+    hand = grasp * Rotation.from_rotvec(rng.normal(0.0, 0.1, (n, 3)))
+    in_tool = np.concatenate([rng.normal(0.0, 0.05, 3), Rotation.random(random_state=2).as_quat()])
+    tool = hand * Rotation.from_quat(in_tool[3:]).inv()
+    tool_p = hand_p - tool.apply(in_tool[:3])
+    synergies = rng.uniform(0.7, 1.6, (n, 3))
+    synergies[::3, :2] = rng.uniform(1.4, 1.6, (len(synergies[::3]), 2))  # closed, mostly settled: carrying
+    target = np.concatenate([rng.uniform(-0.5, 0.5, (n, 3)), Rotation.random(n, random_state=3).as_quat()], axis=1)
+    wxyz = [3, 0, 1, 2]
+    scale = rng.uniform(0.98, 1.02, (n, 1))
+    obs = np.concatenate([tool_p, scale * tool.as_quat()[:, wxyz], grasp_p, grasp.as_quat()[:, wxyz], synergies], 1)
+
+    # The reference reads the float32 observations the receiver is given.
+    expected, phase = scripted_actions(receiver, obs.astype(np.float32).astype(np.float64), in_tool, target, **STEPS)
+    got = receiver.act(torch.tensor(obs, dtype=torch.float32), torch.tensor(in_tool), torch.tensor(target), **STEPS)
+    assert got.dtype == torch.float32 and got.shape == (n, 9)
+    np.testing.assert_allclose(got.numpy(), expected, rtol=0, atol=1e-6)
+    print(f"phases {np.bincount(phase, minlength=3)}, max error {np.abs(got.numpy() - expected).max():.1e}")
+    assert np.bincount(phase, minlength=3).min() > 50  # every phase well sampled
 
 
 def test_scripted_receiver_hands_the_prism_over():
