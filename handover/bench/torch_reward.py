@@ -12,17 +12,16 @@ import torch
 
 from handover import rotations
 from handover.kernels.config import CONTACT_WEIGHT_SCALE, RewardConfig
-from handover.rotations import quat_conj, quat_mul
 
 
 def dq_distance(ta, qa, tb, qb, combine: str):
     """(total, ||t_a - t_b||, ||P(sigma_diff) - I||) of the DQ distance."""
     zero = torch.zeros_like(ta[:, :1])
-    da = 0.5 * quat_mul(torch.cat([ta, zero], 1), qa)
-    db = 0.5 * quat_mul(torch.cat([tb, zero], 1), qb)
-    qa_conj = quat_conj(qa)
-    p = quat_mul(qa_conj, qb)
-    d = quat_mul(qa_conj, db) + quat_mul(quat_conj(da), qb)
+    da = 0.5 * rotations.quat_mul(torch.cat([ta, zero], 1), qa)
+    db = 0.5 * rotations.quat_mul(torch.cat([tb, zero], 1), qb)
+    qa_conj = rotations.quat_conj(qa)
+    p = rotations.quat_mul(qa_conj, qb)
+    d = rotations.quat_mul(qa_conj, db) + rotations.quat_mul(rotations.quat_conj(da), qb)
     sign = torch.where(p[:, 3:] < 0, -1.0, 1.0)
     p = p * sign
     d = d * sign
@@ -46,7 +45,7 @@ def pose_distance(ta, qa, tb, qb, cfg: RewardConfig):
     if cfg.distance == "euler":
         rot = torch.linalg.vector_norm(euler_xyz(qa, cfg.euler_range) - euler_xyz(qb, cfg.euler_range), dim=1)
         return cfg.psi * trans + cfg.mu * rot, trans, rot
-    theta = rotations.quat_angle(quat_mul(quat_conj(qa), qb))
+    theta = rotations.quat_angle(rotations.quat_mul(rotations.quat_conj(qa), qb))
     return cfg.psi * trans + cfg.beta * theta, trans, theta
 
 
