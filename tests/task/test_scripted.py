@@ -100,7 +100,7 @@ def test_finger_shift_closes_with_the_object_nearer_the_fingers():
 @pytest.mark.parametrize("shifts", [(0.0, 0.0), (0.02, 0.01)])
 def test_scripted_receiver_matches_its_float64_numpy_reference(shifts):
     """On random poses around a random grasp frame, in all three phases, with any hand frame in the tool frame
-    and non-unit observed quaternions (observation noise), the torch receiver gives the reference's actions."""
+    and a non-unit observed tool quaternion (observation noise), the torch receiver gives the reference's actions."""
     from handover.scripted import ScriptedReceiver
 
     rng = np.random.default_rng(7)
