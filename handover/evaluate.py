@@ -134,13 +134,14 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     obs = env.reset()
     tracker.start(bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm])
     observe(0, tracker.pending)
+    success_distance = env.cfg.task.success_distance
     with torch.inference_mode():
         # every episode ends by its time-out, so the world with the largest quota finishes in this many steps
         for step in range(1, int(quota.max()) * env.max_episode_length + 1):
             obs, rewards, dones, _ = env.step(act(obs))
             tracker.update(dones, views["outcome"], bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm],
                            bodies["giver_object_force"], bodies["overflow_count"], rewards,
-                           views["grasp_step"])  # fmt: skip
+                           views["grasp_step"], views["target_distance"][:, 1] < success_distance)  # fmt: skip
             if not bool(tracker.pending.any()):
                 break
             observe(step, tracker.pending)

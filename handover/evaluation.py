@@ -76,6 +76,9 @@ class EpisodeRecord:
     """Control steps taken when the grasp flag first held (-1: no grasp before the ending step)."""
     return_after_grasp: float = 0.0
     """Σₜ γᵗ rₖ₊ₜ over the rewards after that grasp state k: the value the reward gives the grasped state."""
+    at_target_touching_giver: bool = False
+    """On the last measured step the grasp frame was within the §9 success distance of the target while the
+    giver still touched the object: only the release was missing."""
 
 
 def anomalies(record: EpisodeRecord, thresholds: Thresholds) -> list[str]:
@@ -103,7 +106,8 @@ def classify_episode(record: EpisodeRecord, thresholds: Thresholds) -> str:
 
 def fail_reason(record: EpisodeRecord) -> str:
     """The §9 ending of a non-success episode, for the report; a drop or time-out after the grasp held is
-    ``drop_after_grasp`` / ``timeout_after_grasp`` (the two ways a grasped handover fails)."""
+    ``drop_after_grasp`` / ``timeout_after_grasp`` (the ways a grasped handover fails), and a time-out with the
+    object held at the target, the giver still touching it, ``timeout_giver_touching``."""
     bits = record.outcome_bits
     for name, bit in (("drop", ek.OUTCOME_DROP), ("tool_low", ek.OUTCOME_TOOL_LOW),
                       ("tool_fast", ek.OUTCOME_TOOL_FAST), ("receiver_ground", ek.OUTCOME_RECEIVER_GROUND),
@@ -111,6 +115,8 @@ def fail_reason(record: EpisodeRecord) -> str:
                       ("nonfinite", ek.OUTCOME_NONFINITE), ("timeout", ek.OUTCOME_TIMEOUT)):  # fmt: skip
         if bits & bit:
             grasped = name in ("drop", "timeout") and bits & ek.OUTCOME_GRASPED
+            if grasped and name == "timeout" and record.at_target_touching_giver:
+                return "timeout_giver_touching"
             return f"{name}_after_grasp" if grasped else name
     return "success" if bits & ek.OUTCOME_SUCCESS else "not_ended"
 
@@ -220,6 +226,7 @@ class EpisodeTracker:
         self.discounted_return = torch.zeros(n, slots, device=device)
         self.grasp_step = torch.zeros(n, slots, dtype=torch.int64, device=device)
         self.return_after_grasp = torch.zeros(n, slots, device=device)
+        self.at_target_touching = torch.zeros(n, slots, dtype=torch.bool, device=device)
         # per world: the episode in progress
         self.count = torch.zeros(n, dtype=torch.int64, device=device)
         """Episodes of each world finished so far (the index of the one in progress)."""
@@ -230,6 +237,7 @@ class EpisodeTracker:
         self._return, self._discounted = torch.zeros(n, device=device), torch.zeros(n, device=device)
         self._grasp_step = torch.full((n,), -1, dtype=torch.int64, device=device)
         self._after_grasp = torch.zeros(n, device=device)
+        self._at_target_touching = torch.zeros(n, dtype=torch.bool, device=device)
         # the last window_steps object centres (world, giver palm frame); row _oldest is window_steps old
         self._history = torch.zeros(2, self.window_steps, n, 3, device=device)
         self._oldest = 0
@@ -245,9 +253,10 @@ class EpisodeTracker:
 
     def update(self, dones: torch.Tensor, outcome: torch.Tensor, object_p: torch.Tensor, palm: torch.Tensor,
                giver_force: torch.Tensor, overflow_count: torch.Tensor, reward: torch.Tensor,
-               grasp_step: torch.Tensor) -> torch.Tensor:  # fmt: skip
+               grasp_step: torch.Tensor, at_target: torch.Tensor) -> torch.Tensor:  # fmt: skip
         """Add one control step (values after ``env.step``, ``reward`` its rewards, ``grasp_step`` the env's
-        step of the episode's first grasp, -1 before it); returns the mask of the worlds measured on it."""
+        step of the episode's first grasp, -1 before it, ``at_target`` whether the grasp frame is within the
+        §9 success distance of the target); returns the mask of the worlds measured on it."""
         pending = self.pending
         ended = pending & (dones > 0)
         live = pending & ~ended  # the ended worlds' bodies are already reset
@@ -255,6 +264,7 @@ class EpisodeTracker:
         # an episode's first windows start at its reset state (shorter displacements, same divisor)
         speed, speed_in_giver = (now - self._history[:, self._oldest]).norm(dim=2) / self.window
         touching = live & (giver_force > self.contact_force)
+        self._at_target_touching = torch.where(live, touching & at_target.bool(), self._at_target_touching)
         self._touching = torch.where(touching, self._touching.maximum(speed), self._touching)
         self._in_giver = torch.where(touching, self._in_giver.maximum(speed_in_giver), self._in_giver)
         # overflow_count is cumulative since the world's reset (and zeroed by it)
@@ -284,7 +294,8 @@ class EpisodeTracker:
         return ((self.length, self.steps), (self.max_in_giver, self._in_giver), (self.max_touching, self._touching),
                 (self.overflow, self._overflow), (self.episode_return, self._return),
                 (self.discounted_return, self._discounted), (self.grasp_step, self._grasp_step),
-                (self.return_after_grasp, self._after_grasp))  # fmt: skip
+                (self.return_after_grasp, self._after_grasp),
+                (self.at_target_touching, self._at_target_touching))  # fmt: skip
 
     def records(self) -> list[EpisodeRecord]:
         """One record per evaluated episode, by world then episode; one still pending has outcome 0 (a fail)
@@ -296,5 +307,5 @@ class EpisodeTracker:
                               max_speed_in_giver_frame=cols[2][w][k], max_speed_touching_giver=cols[3][w][k],
                               overflow_steps=cols[4][w][k], episode_return=cols[5][w][k],
                               discounted_return=cols[6][w][k], grasp_step=cols[7][w][k],
-                              return_after_grasp=cols[8][w][k])
+                              return_after_grasp=cols[8][w][k], at_target_touching_giver=cols[9][w][k])
                 for w, quota in enumerate(self.quota.tolist()) for k in range(quota)]  # fmt: skip

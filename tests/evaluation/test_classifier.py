@@ -17,6 +17,7 @@ from handover.kernels import episode as ek
 THRESHOLDS = Thresholds(interpenetration_speed=0.5, snatch_speed=1.0)
 SUCCESS = ek.OUTCOME_SUCCESS | ek.OUTCOME_GRASPED
 NO_GRASP = torch.tensor([-1])  # the env's grasp step before any grasp
+AWAY = torch.tensor([False])  # the grasp frame farther from the target than the success distance
 
 
 def episode(bits: int, **measured) -> EpisodeRecord:
@@ -113,13 +114,13 @@ def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     obj_after[1:, 0] += 1.0 * dt
     live = tracker.update(torch.zeros(n), torch.zeros(n), obj_after, palm_after,
                           giver_force=torch.tensor([1.0, 1.0, 0.0]), overflow_count=torch.tensor([0, 0, 2]),
-                          reward=torch.tensor([0.5, 1.0, 2.0]), grasp_step=NO_GRASP.expand(n))
+                          reward=torch.tensor([0.5, 1.0, 2.0]), grasp_step=NO_GRASP.expand(n), at_target=AWAY.expand(n))
     assert live.all()
     # then worlds 0 and 2 stay still and world 1 succeeds: its (reset) state on that step is not measured
     ended = torch.tensor([0, 1, 0])
     obj_after[1] = obj[1] + 5.0
     tracker.update(ended, ended * SUCCESS, obj_after, palm_after, torch.ones(n), torch.tensor([0, 0, 2]),
-                   reward=torch.tensor([0.25, 3.0, 0.0]), grasp_step=NO_GRASP.expand(n))
+                   reward=torch.tensor([0.25, 3.0, 0.0]), grasp_step=NO_GRASP.expand(n), at_target=AWAY.expand(n))
     records = tracker.records()
     assert records[0].max_speed_in_giver_frame == pytest.approx(0.0, abs=1e-5)
     assert records[0].max_speed_touching_giver == pytest.approx(0.1, rel=1e-3)
@@ -146,9 +147,10 @@ def test_speed_window_ignores_rattling_but_not_passing_through():
         zeros = torch.zeros(n)
         for step in range(1, steps + 1):
             obj = torch.tensor([[0.01 * (-1) ** step, 0.0, 0.0], [1.0 * dt * step, 0.0, 0.0]])
-            tracker.update(zeros, zeros, obj, palm, torch.ones(n), zeros, zeros, NO_GRASP.expand(n))
+            tracker.update(zeros, zeros, obj, palm, torch.ones(n), zeros, zeros, NO_GRASP.expand(n), AWAY.expand(n))
         done = torch.ones(n)
-        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, zeros, zeros, zeros, NO_GRASP.expand(n))
+        tracker.update(done, done * SUCCESS, torch.zeros(n, 3), palm, zeros, zeros, zeros, NO_GRASP.expand(n),
+                       AWAY.expand(n))
         return tracker, tracker.records()
 
     tracker, (rattling, through) = run(0.1)
@@ -174,7 +176,8 @@ def test_tracker_takes_the_first_quota_episodes_of_every_world():
         outcome = torch.tensor([bits[step], SUCCESS]) * dones
         reward = torch.tensor([1.0, 10.0]) * (step + 1)
         zeros = torch.zeros(2)
-        tracker.update(dones, outcome, torch.zeros(2, 3), palm, zeros, zeros, reward, NO_GRASP.expand(2))
+        tracker.update(dones, outcome, torch.zeros(2, 3), palm, zeros, zeros, reward, NO_GRASP.expand(2),
+                       AWAY.expand(2))
     assert not tracker.pending.any() and tracker.count.tolist() == [3, 1]  # later episodes are not counted
     records = tracker.records()
     # only the first three of world 0 (not the later successes) and the first of world 1 count
@@ -199,7 +202,7 @@ def test_tracker_discounts_the_rewards_after_the_first_grasp():
     for step in range(7):
         done = torch.tensor(dones[step])
         tracker.update(done, done * ek.OUTCOME_TIMEOUT, torch.zeros(2, 3), palm, torch.zeros(2), torch.zeros(2),
-                       torch.full((2,), step + 1.0), torch.tensor(grasp_step[step]))  # fmt: skip
+                       torch.full((2,), step + 1.0), torch.tensor(grasp_step[step]), AWAY.expand(2))  # fmt: skip
     first, second, other = tracker.records()
     assert first.grasp_step == 3 and first.return_after_grasp == 4.0 + 0.5 * 5.0
     assert first.discounted_return == pytest.approx(1 + 0.5 * 2 + 0.25 * 3 + 0.125 * 4 + 0.0625 * 5)
@@ -208,3 +211,27 @@ def test_tracker_discounts_the_rewards_after_the_first_grasp():
     summary = summarize([first, second, other], THRESHOLDS)
     # only the grasped episode enters the mean after the grasp (all three end by time-out)
     assert summary["mean_return_after_grasp_by_ending"] == {"timeout": 6.5}
+
+
+def test_a_time_out_held_at_the_target_with_the_giver_touching_is_told_apart():
+    # three grasped worlds, the giver touching the object throughout, time out on the fourth step: world 0
+    # holds it at the target from the start, world 1 only on the first step, world 2 never. The ending step
+    # shows the reset state (away, not touching): the last measured step decides.
+    n, palm = 3, torch.tensor([[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]] * 3)
+    tracker = EpisodeTracker(torch.ones(n, dtype=torch.int64), 0.01, THRESHOLDS, gamma=0.5)
+    tracker.start(torch.zeros(n, 3), palm)
+    at_target = [[1, 1, 0], [1, 0, 0], [1, 0, 0], [0, 0, 0]]
+    touching = [[1, 1, 1], [1, 1, 1], [1, 1, 1], [0, 0, 0]]
+    for step in range(4):
+        done = torch.full((n,), float(step == 3))
+        tracker.update(done, done * (ek.OUTCOME_TIMEOUT | ek.OUTCOME_GRASPED), torch.zeros(n, 3), palm,
+                       torch.tensor(touching[step], dtype=torch.float32), torch.zeros(n), torch.zeros(n),
+                       torch.ones(n, dtype=torch.int64), torch.tensor(at_target[step], dtype=torch.bool))  # fmt: skip
+    records = tracker.records()
+    assert [r.at_target_touching_giver for r in records] == [True, False, False]
+    assert all(classify_episode(r, THRESHOLDS) == "fail" for r in records)
+    assert summarize(records, THRESHOLDS)["endings"] == {"timeout_giver_touching": 1, "timeout_after_grasp": 2}
+    # the flag names only grasped time-outs: a drop stays a drop, an ungrasped time-out a time-out
+    assert summarize([episode(ek.OUTCOME_DROP | ek.OUTCOME_GRASPED, at_target_touching_giver=True),
+                      episode(ek.OUTCOME_TIMEOUT, at_target_touching_giver=True)], THRESHOLDS)["endings"] == {
+        "drop_after_grasp": 1, "timeout": 1}  # fmt: skip
