@@ -48,6 +48,7 @@ EPISODE_LOG_KEYS = (
     "/episode/contact_overflows",
     "/episode/iteration_limit_steps",
     "/episode/drop_after_grasp",
+    "/episode/timeout_giver_touching",
     "/episode/return",
     *(f"/reward/{term}" for term in REWARD_TERM_NAMES),
 )
@@ -57,7 +58,9 @@ last step's d(hand, grasp) and d(grasp, target) (total, translation [m], rotatio
 are the episode sums of each reward term; ``contact_overflows`` and ``iteration_limit_steps`` count the
 episode's physics steps that dropped contacts/constraints and that stopped unconverged at an iteration
 limit; ``drop_after_grasp`` is the share of episodes dropped once the grasp held (the rest of ``drop`` fell
-before any grasp, out of the giver's hand). Non-finite episodes count only in ``nonfinite_resets``."""
+before any grasp, out of the giver's hand); ``timeout_giver_touching`` the share that timed out with the object
+held at the target and the giver still touching it (the §9 success waiting only for the release). Non-finite
+episodes count only in ``nonfinite_resets``."""
 
 LOG_FLAGS = wp.constant(0)  # success, grasp, drop, timeout, four fails, nonfinite: slots 0-8
 LOG_LENGTH = wp.constant(EPISODE_LOG_KEYS.index("/episode/length"))
@@ -66,6 +69,7 @@ LOG_DISTANCES = wp.constant(EPISODE_LOG_KEYS.index("/episode/final_distance"))
 LOG_OVERFLOWS = wp.constant(EPISODE_LOG_KEYS.index("/episode/contact_overflows"))
 LOG_ITERATION_LIMITS = wp.constant(EPISODE_LOG_KEYS.index("/episode/iteration_limit_steps"))
 LOG_DROP_AFTER_GRASP = wp.constant(EPISODE_LOG_KEYS.index("/episode/drop_after_grasp"))
+LOG_TIMEOUT_GIVER_TOUCHING = wp.constant(EPISODE_LOG_KEYS.index("/episode/timeout_giver_touching"))
 LOG_RETURN = wp.constant(EPISODE_LOG_KEYS.index("/episode/return"))
 LOG_TERMS = wp.constant(LOG_RETURN + 1)
 
@@ -150,6 +154,7 @@ def record_episode_end(
     grasped: wp.array[wp.bool],
     hand_distance: wp.array[wp.vec3],
     target_distance: wp.array[wp.vec3],
+    giver_object_force: wp.array[float],
     overflow_count: wp.array[wp.int32],
     iteration_limit_count: wp.array[wp.int32],
     params: TaskParams,
@@ -192,7 +197,12 @@ def record_episode_end(
         dropped = (out & OUTCOME_DROP) != 0
         log_value(log_sum, log_count, LOG_FLAGS + 2, wp.where(dropped, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_DROP_AFTER_GRASP, wp.where(dropped and grasped[w], 1.0, 0.0))
-        log_value(log_sum, log_count, LOG_FLAGS + 3, wp.where((out & TERMINAL) == 0, 1.0, 0.0))
+        timed_out = (out & TERMINAL) == 0
+        log_value(log_sum, log_count, LOG_FLAGS + 3, wp.where(timed_out, 1.0, 0.0))
+        release_missing = (target_distance[w][1] < params.success_distance
+                           and giver_object_force[w] > params.giver_release_force)  # fmt: skip
+        log_value(log_sum, log_count, LOG_TIMEOUT_GIVER_TOUCHING,
+                  wp.where(timed_out and grasped[w] and release_missing, 1.0, 0.0))  # fmt: skip
         log_value(log_sum, log_count, LOG_FLAGS + 4, wp.where((out & OUTCOME_TOOL_LOW) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 5, wp.where((out & OUTCOME_TOOL_FAST) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 6, wp.where((out & OUTCOME_RECEIVER_GROUND) != 0, 1.0, 0.0))
@@ -347,15 +357,15 @@ def launch_update_episode_end(*, scene, target_distance, grasp_now, grasped, par
     )
 
 
-def launch_record_episode_end(*, outcome, terms, grasped, hand_distance, target_distance, overflow_count,
-                              iteration_limit_count, params, reward, episode, dones, time_outs, reset_mask, log_sum,
-                              log_count) -> None:  # fmt: skip
+def launch_record_episode_end(*, outcome, terms, grasped, hand_distance, target_distance, giver_object_force,
+                              overflow_count, iteration_limit_count, params, reward, episode, dones, time_outs,
+                              reset_mask, log_sum, log_count) -> None:  # fmt: skip
     """Launch :func:`record_episode_end`; ``episode`` holds the per-world episode sums (``EpisodeState``)."""
     wp.launch(
         record_episode_end,
         dim=outcome.shape[0],
-        inputs=[outcome, terms, grasped, hand_distance, target_distance, overflow_count, iteration_limit_count, params,
-                reward, episode.terms, episode.grasp_step, episode.length],
+        inputs=[outcome, terms, grasped, hand_distance, target_distance, giver_object_force, overflow_count,
+                iteration_limit_count, params, reward, episode.terms, episode.grasp_step, episode.length],
         outputs=[dones, time_outs, reset_mask, log_sum, log_count],
         device=outcome.device,
     )

@@ -253,8 +253,9 @@ class HandoverEnv(VecEnv):
         )  # fmt: skip
         ek.launch_record_episode_end(
             outcome=self._outcome, terms=self._terms, grasped=rs.grasped, hand_distance=f.hand_distance,
-            target_distance=f.target_distance, overflow_count=scene.overflow_count,
-            iteration_limit_count=scene.iteration_limit_count, params=self._params, reward=self._reward,
+            target_distance=f.target_distance, giver_object_force=scene.giver_object_force,
+            overflow_count=scene.overflow_count, iteration_limit_count=scene.iteration_limit_count,
+            params=self._params, reward=self._reward,
             episode=self._episode, dones=self._dones, time_outs=self._time_outs, reset_mask=scene.reset_mask,
             log_sum=self._log_sum, log_count=self._log_count,
         )  # fmt: skip

@@ -115,16 +115,46 @@ def test_episode_statistics_split_drops_before_and_after_the_grasp(env, success_
     ek.launch_record_episode_end(
         outcome=outcome, terms=wp.zeros((WORLDS, len(ek.REWARD_TERM_NAMES)), dtype=wp.float32),
         grasped=wp.array([False, True, True, False], dtype=wp.bool), hand_distance=wp.zeros(WORLDS, dtype=wp.vec3),
-        target_distance=wp.zeros(WORLDS, dtype=wp.vec3), overflow_count=ints([0] * WORLDS),
-        iteration_limit_count=ints([0] * WORLDS), params=params, reward=wp.zeros(WORLDS, dtype=wp.float32),
-        episode=episode, dones=dones, time_outs=time_outs,
+        target_distance=wp.zeros(WORLDS, dtype=wp.vec3), giver_object_force=wp.zeros(WORLDS, dtype=wp.float32),
+        overflow_count=ints([0] * WORLDS), iteration_limit_count=ints([0] * WORLDS), params=params,
+        reward=wp.zeros(WORLDS, dtype=wp.float32), episode=episode, dones=dones, time_outs=time_outs,
         reset_mask=wp.zeros(WORLDS, dtype=wp.bool), log_sum=log_sum, log_count=log_count,
     )  # fmt: skip
     assert dones.numpy().tolist() == [1, 1, 1, 1]
     assert time_outs.numpy().tolist() == [False, False, success_counts_as_timeout, True]
     rates = dict(zip(ek.EPISODE_LOG_KEYS, log_sum.numpy() / log_count.numpy(), strict=True))
-    expected = {"drop": 0.5, "drop_after_grasp": 0.25, "grasp": 0.5, "success": 0.25, "timeout": 0.25}
+    expected = {"drop": 0.5, "drop_after_grasp": 0.25, "grasp": 0.5, "success": 0.25, "timeout": 0.25,
+                "timeout_giver_touching": 0.0}  # fmt: skip
     assert {key: rates[f"/episode/{key}"] for key in expected} == expected
+
+
+def test_episode_statistics_tell_a_time_out_at_the_target_with_the_giver_touching(env):
+    """Four time-outs on their last step: held at the target with the giver touching (the one counted), held
+    short of it with the giver touching, at the target with the giver touching but never grasped, and held
+    at the target as the giver lets go on that very step (force at the release threshold)."""
+    import handover.kernels.episode as ek
+    from handover.task.buffers import EpisodeState
+
+    params = env._params
+    near, far = 0.5 * params.success_distance, 2.0 * params.success_distance
+    release = params.giver_release_force
+    log_sum, log_count = (wp.zeros(len(ek.EPISODE_LOG_KEYS), dtype=wp.float32) for _ in range(2))
+    timeout = ek.OUTCOME_TIMEOUT | ek.OUTCOME_GRASPED
+    ek.launch_record_episode_end(
+        outcome=wp.array([timeout, timeout, ek.OUTCOME_TIMEOUT, timeout], dtype=wp.int32),
+        terms=wp.zeros((WORLDS, len(ek.REWARD_TERM_NAMES)), dtype=wp.float32),
+        grasped=wp.array([True, True, False, True], dtype=wp.bool), hand_distance=wp.zeros(WORLDS, dtype=wp.vec3),
+        target_distance=wp.array([(0.1, near, 0.1), (0.1, far, 0.1), (0.1, near, 0.1), (0.1, near, 0.1)],
+                                 dtype=wp.vec3),
+        giver_object_force=wp.array([release + 0.3, release + 0.3, release + 0.3, release], dtype=wp.float32),
+        overflow_count=wp.zeros(WORLDS, dtype=wp.int32), iteration_limit_count=wp.zeros(WORLDS, dtype=wp.int32),
+        params=params, reward=wp.zeros(WORLDS, dtype=wp.float32),
+        episode=EpisodeState.allocate(WORLDS, len(ek.REWARD_TERM_NAMES), "cpu"),
+        dones=wp.zeros(WORLDS, dtype=wp.int64), time_outs=wp.zeros(WORLDS, dtype=wp.bool),
+        reset_mask=wp.zeros(WORLDS, dtype=wp.bool), log_sum=log_sum, log_count=log_count,
+    )  # fmt: skip
+    rates = dict(zip(ek.EPISODE_LOG_KEYS, log_sum.numpy() / log_count.numpy(), strict=True))
+    assert rates["/episode/timeout_giver_touching"] == 0.25 and rates["/episode/timeout"] == 1.0
 
 
 def _object_in_giver_palm(env) -> np.ndarray:
