@@ -5,19 +5,16 @@ import collections
 import sys
 
 import numpy as np
+from prototype import expert_env
 
-from handover import scripted
-from handover.sim.config import compose_config
+from handover.scripted import ScriptedPolicy
 from handover.sim.contacts import ROLE_GIVER_HAND, ROLE_OBJECT
-from handover.task import make_env
 
-cfg = compose_config(["sim=cpu", f"object={sys.argv[1]}", "scripted.grasp_shift=0.02"], "imitate")
-cfg.sim.num_envs = 96
-env = make_env(cfg)
+cfg, env, receiver = expert_env(sys.argv[1], [], worlds=96)
 scene, contacts = env.scene, env.scene.contacts
 views, bodies = env.task_views(), scene.torch_views()
 obs = env.reset()["policy"]
-policy = scripted.ScriptedPolicy(env, scripted.receiver_from_config(cfg))
+policy = ScriptedPolicy(env, receiver)
 role = scene._shape_role.numpy()
 shape_body, shape_world = scene.model.shape_body.numpy(), scene.model.shape_world.numpy()
 pair = {int(ROLE_GIVER_HAND), int(ROLE_OBJECT)}

@@ -5,15 +5,11 @@ A prototype: it moves the env's target tensor in place, which no config does."""
 import sys
 
 import torch
-from endings import first_episode_endings
+from prototype import expert_env, first_episode_endings
 
-from handover import scripted
-from handover.sim.config import compose_config
-from handover.task import make_env
+from handover.scripted import ScriptedPolicy
 
-cfg = compose_config(["sim=cpu", f"object={sys.argv[4]}", "scripted.grasp_shift=0.02", *sys.argv[5:]], "imitate")
-cfg.sim.num_envs = 192
-env = make_env(cfg)
+_, env, receiver = expert_env(sys.argv[4], sys.argv[5:], worlds=192)
 env.task_views()["target"][:, :3] += torch.tensor([float(v) for v in sys.argv[1:4]])
-endings = first_episode_endings(env, scripted.ScriptedPolicy(env, scripted.receiver_from_config(cfg)))
+endings = first_episode_endings(env, ScriptedPolicy(env, receiver))
 print(sys.argv[1:], dict(sorted(endings.items())))

@@ -1,11 +1,35 @@
-"""How each world's first episode ended, the time-outs after the grasp split by where they ended (imported by
-the prototypes beside it)."""
+"""What the prototypes beside it share: the expert's env, a changed carry target, and how each world's first
+episode ended with the time-outs after the grasp split by where they ended."""
 
 import collections
 
 import torch
 
+from handover import scripted
 from handover.kernels import episode as ek
+from handover.sim.config import compose_config
+from handover.task import make_env
+
+
+def expert_env(object_name: str, overrides: list[str], worlds: int):
+    """(config, env, scripted receiver) of the four-object imitation's expert (``scripted.grasp_shift=0.02``)."""
+    cfg = compose_config(["sim=cpu", f"object={object_name}", "scripted.grasp_shift=0.02", *overrides], "imitate")
+    cfg.sim.num_envs = worlds
+    env = make_env(cfg)
+    return cfg, env, scripted.receiver_from_config(cfg)
+
+
+def carry_to(change) -> None:
+    """Make every scripted receiver carry to ``change(target, grasp_q)`` instead of the target (float64 (N, 7)
+    copies, p and q xyzw, in the receiver base frame), by wrapping ``ScriptedReceiver._hand_goal``, which no
+    config does (the target only matters while carrying)."""
+    hand_goal = scripted.ScriptedReceiver._hand_goal
+
+    def changed_hand_goal(self, phase, depth, hand_p, aim_p, grasp_p, grasp_q, target):
+        target = change(target.clone().double(), grasp_q)
+        return hand_goal(self, phase, depth, hand_p, aim_p, grasp_p, grasp_q, target)
+
+    scripted.ScriptedReceiver._hand_goal = changed_hand_goal
 
 
 def first_episode_endings(env, policy) -> collections.Counter:
