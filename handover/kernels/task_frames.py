@@ -218,6 +218,15 @@ def perturb_pose(pose: wp.transform, translation: wp.vec3, rotation_vector: wp.v
     return wp.transform(wp.transform_get_translation(pose) + translation, q)
 
 
+@wp.func
+def noise_stream(noise: ObservationNoise, params: TaskParams, episode_count: wp.int32, episode_length: wp.int64,
+                 stream: int) -> wp.uint32:  # fmt: skip
+    """Random state of one world's noise at one (episode, step): the same seed gives the same noise whatever
+    the timing. ``stream`` keeps apart the draws of one world's observation groups."""
+    step = (episode_count * (params.max_episode_length + 1)) + int(episode_length)
+    return wp.rand_init(noise.seed + step, stream)
+
+
 @wp.kernel
 def compute_policy_observations(
     tool_pose: wp.array[wp.transform],
@@ -235,9 +244,7 @@ def compute_policy_observations(
     """The paper's 17 values: tool pose, grasp frame pose (base frame), three synergy means [rad],
     each with its configured Gaussian noise."""
     w = wp.tid()
-    # One stream per (world, episode, step): the same seed gives the same noise whatever the timing.
-    step = (episode_count[w] * (params.max_episode_length + 1)) + int(episode_length[w])
-    state = wp.rand_init(noise.seed + step, w)
+    state = noise_stream(noise, params, episode_count[w], episode_length[w], w)
     tool = perturb_pose(
         tool_pose[w],
         noise.tool_position * wp.vec3(wp.randn(state), wp.randn(state), wp.randn(state)),
@@ -258,6 +265,37 @@ def compute_policy_observations(
                 q = wp.round(q / params.obs_rounding) * params.obs_rounding
             m += synergy_mean[s, j] * q
         obs[w, col + s] = m + noise.synergy * wp.randn(state)
+
+
+@wp.kernel
+def compute_giver_observations(
+    giver_pose: wp.array[wp.transform],
+    giver_object_force: wp.array[float],
+    reset_mask: wp.array[wp.bool],
+    episode_count: wp.array[wp.int32],
+    episode_length: wp.array[wp.int64],
+    params: TaskParams,
+    noise: ObservationNoise,
+    # outputs
+    obs: wp.array2d[float],
+):
+    """What the giver robot knows of itself (beyond the paper): its palm pose (base frame, with the tool's
+    encoder noise) and 1 while its hand still touches the object (force above ``giver_release_force``, what
+    keeps §9's success from coming; 0 on a reset step, whose force was the ended episode's)."""
+    w = wp.tid()
+    # Streams past the world count: apart from the policy group's draws of the same step.
+    state = noise_stream(noise, params, episode_count[w], episode_length[w], obs.shape[0] + w)
+    palm = perturb_pose(
+        giver_pose[w],
+        noise.tool_position * wp.vec3(wp.randn(state), wp.randn(state), wp.randn(state)),
+        noise.tool_rotation * wp.vec3(wp.randn(state), wp.randn(state), wp.randn(state)),
+    )
+    col = write_pose(obs, w, 0, palm)
+    obs[w, col] = wp.where(giver_object_force[w] > params.giver_release_force and not reset_mask[w], 1.0, 0.0)
+
+
+GIVER_OBS_DIM = 8
+"""Columns of the ``giver`` group: palm position, quaternion (w, x, y, z), touching flag."""
 
 
 @wp.kernel
@@ -352,6 +390,18 @@ def launch_compute_policy_observations(*, frames, joint_q, hand, episode, params
         dim=obs.shape[0],
         inputs=[frames.tool, frames.grasp, joint_q, hand.coords, hand.synergy_mean, episode.count, episode.length,
                 params, noise],
+        outputs=[obs],
+        device=obs.device,
+    )
+
+
+def launch_compute_giver_observations(*, frames, giver_object_force, reset_mask, episode, params, noise,
+                                      obs) -> None:  # fmt: skip
+    """Launch :func:`compute_giver_observations`, obs shape (world_count, GIVER_OBS_DIM)."""
+    wp.launch(
+        compute_giver_observations,
+        dim=obs.shape[0],
+        inputs=[frames.giver, giver_object_force, reset_mask, episode.count, episode.length, params, noise],
         outputs=[obs],
         device=obs.device,
     )

@@ -52,6 +52,8 @@ class TaskConfig:
     """Joint angles are rounded to this [rad] before the synergy means; 0 disables."""
     critic_obs: bool = False
     """Also return the privileged ``critic`` observation group."""
+    giver_obs: bool = False
+    """Also return the ``giver`` observation group: the giver's palm pose and whether it touches the object."""
     grasp_frame_quat: tuple[float, float, float, float] = (0.70710678, 0.0, 0.0, 0.70710678)
     """Grasp frame orientation in the object frame (x, y, z, w)."""
     hand_frame_offset: tuple[float, float, float] = (0.031, 0.0, -0.0356)

@@ -125,14 +125,16 @@ class HandoverEnv(VecEnv):
         self._exact_policy_obs = wp.zeros_like(self._policy_obs)  # for exact_policy_observations()
         critic_dim = fk.CRITIC_FIXED_COLUMNS + len(HAND_JOINTS) + s
         self._critic_obs = wp.zeros((n, critic_dim), dtype=wp.float32, device=dev) if cfg.task.critic_obs else None
+        self._giver_obs = wp.zeros((n, fk.GIVER_OBS_DIM), dtype=wp.float32, device=dev) if cfg.task.giver_obs else None
 
         self._t = {name: wp.to_torch(a) for name, a in (
             ("actions", self._actions), ("bad_actions", self._bad_actions), ("reward", self._reward),
             ("dones", self._dones), ("time_outs", self._time_outs), ("log_sum", self._log_sum),
             ("log_count", self._log_count), ("policy", self._policy_obs), ("length", self._episode.length),
         )}  # fmt: skip
-        if self._critic_obs is not None:
-            self._t["critic"] = wp.to_torch(self._critic_obs)
+        for group, obs in (("critic", self._critic_obs), ("giver", self._giver_obs)):
+            if obs is not None:
+                self._t[group] = wp.to_torch(obs)
         self._graph = None
         self._step_count = 0
         self.reset()
@@ -287,6 +289,11 @@ class HandoverEnv(VecEnv):
                 target_distance=f.target_distance, episode_length=self._episode.length, params=self._params,
                 obs=self._critic_obs,
             )  # fmt: skip
+        if self._giver_obs is not None:
+            fk.launch_compute_giver_observations(
+                frames=f, giver_object_force=scene.giver_object_force, reset_mask=scene.reset_mask,
+                episode=self._episode, params=self._params, noise=self._noise, obs=self._giver_obs,
+            )  # fmt: skip
 
     def _compute_policy_observations(self, noise: fk.ObservationNoise, obs: wp.array) -> None:
         """The 17 policy values of the current states, with ``noise``, into ``obs``."""
@@ -327,10 +334,8 @@ class HandoverEnv(VecEnv):
         self._t["length"].copy_(value)
 
     def get_observations(self) -> TensorDict:
-        """Fresh copies of the observation groups: ``policy`` (N, 17) and, if configured, ``critic``."""
-        groups = {"policy": self._t["policy"].clone()}
-        if "critic" in self._t:
-            groups["critic"] = self._t["critic"].clone()
+        """Fresh copies of the observation groups: ``policy`` (N, 17) and, if configured, ``critic`` and ``giver``."""
+        groups = {group: self._t[group].clone() for group in ("policy", "critic", "giver") if group in self._t}
         return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
 
     def exact_policy_observations(self) -> torch.Tensor:

@@ -268,3 +268,23 @@ def test_instant_release_opens_the_giver_hand_in_one_step():
     env.step(torch.zeros(2, 9))
     targets = env.scene.torch_views()["joint_target_q"][:, env.scene.giver.hand_coords]
     assert torch.equal(targets[0], _giver_open_q(env))
+
+
+def test_giver_group_reports_the_palm_pose_and_the_grip_the_policy_group_unchanged():
+    """``task.giver_obs=true`` adds ``giver`` (beyond the paper): the giver palm pose of the task frames and 1
+    while the giver's hand holds the object (it does from the first step: the episode starts in its grasp),
+    0 in the observations of a reset. The ``policy`` values stay those of an env without it."""
+    from handover.task import make_env
+
+    plain, with_giver = (make_env(env_cfg(num_envs=2, giver_obs=flag)) for flag in (False, True))
+    first = with_giver.get_observations()  # those of the reset make_env ends with
+    assert list(first.keys()) == ["policy", "giver"] and first["giver"].shape == (2, 8)
+    assert first["giver"][:, 7].tolist() == [0.0, 0.0]  # a reset step: the force was the ended episode's
+    for _ in range(3):
+        (obs, *_), (expected, *_) = (env.step(torch.zeros(2, 9)) for env in (with_giver, plain))
+        assert torch.equal(obs["policy"], expected["policy"])
+        palm = with_giver.task_views()["giver"]  # (p, q xyzw)
+        wxyz = palm[:, [6, 3, 4, 5]] * torch.where(palm[:, 6:7] < 0, -1.0, 1.0)
+        torch.testing.assert_close(obs["giver"][:, :7], torch.cat([palm[:, :3], wxyz], dim=1))
+        assert (with_giver.scene.torch_views()["giver_object_force"] > 0).all()
+        assert obs["giver"][:, 7].tolist() == [1.0, 1.0]

@@ -1,5 +1,6 @@
 """Observation noise (``obs_noise``): the policy values get Gaussian noise of the configured size,
-fresh every step and seeded; zero noise leaves them exact; the critic group stays exact."""
+fresh every step and seeded; zero noise leaves them exact; the critic group stays exact. The ``giver``
+group's kernel against a NumPy reference, its noise apart from the policy group's."""
 
 from __future__ import annotations
 
@@ -51,6 +52,28 @@ def _policy_obs(stds: dict, *, seed: int = 7, lengths: np.ndarray | None = None)
     return out[0], out[1]
 
 
+def _giver_obs(stds: dict, force: np.ndarray, reset: np.ndarray, *, seed: int = 7) -> np.ndarray:
+    """The giver group of WORLDS random palm poses (the same draw as ``_policy_obs``'s tool poses) from the kernel."""
+    from handover.kernels import task_frames as fk
+
+    rng = np.random.default_rng(0)
+    palm = np.concatenate([rng.uniform(-1, 1, (WORLDS, 3)), Rotation.random(WORLDS, random_state=rng).as_quat()], 1)
+    episode = SimpleNamespace(count=wp.ones(WORLDS, dtype=wp.int32), length=wp.zeros(WORLDS, dtype=wp.int64))
+    params = fk.TaskParams()
+    params.max_episode_length, params.giver_release_force = 275, 0.5
+    noise = fk.ObservationNoise()
+    for name, std in stds.items():
+        setattr(noise, name, std)
+    noise.seed = seed
+    obs = wp.zeros((WORLDS, fk.GIVER_OBS_DIM), dtype=wp.float32)
+    fk.launch_compute_giver_observations(
+        frames=SimpleNamespace(giver=wp.array(palm.astype(np.float32), dtype=wp.transform)),
+        giver_object_force=wp.array(force, dtype=wp.float32), reset_mask=wp.array(reset, dtype=wp.bool),
+        episode=episode, params=params, noise=noise, obs=obs,
+    )  # fmt: skip
+    return obs.numpy().astype(np.float64)
+
+
 def _rotation_vectors(exact: np.ndarray, noisy: np.ndarray) -> np.ndarray:
     """Rotation vectors of noisy * exact^-1 (observation quaternions are (w, x, y, z))."""
     def rot(q):
@@ -86,6 +109,38 @@ def test_zero_noise_is_exact_and_noise_is_seeded_per_step():
     _, next_step = _policy_obs(STD, lengths=np.ones(WORLDS, dtype=np.int64))
     for other in (other_seed, next_step):
         assert not np.any(np.all(other[:, :3] == first[:, :3], axis=1))  # no world repeats its draw
+
+
+def test_giver_group_is_the_palm_pose_and_the_touching_flag():
+    """Palm pose as the policy group writes poses (position, (w, x, y, z) with w >= 0, float32), flag 1 for
+    a force above giver_release_force (0.5 here) except on a reset step."""
+    rng = np.random.default_rng(3)
+    force = rng.choice([0.0, 0.5, 0.5001, 3.0], WORLDS).astype(np.float32)
+    reset = rng.random(WORLDS) < 0.25
+    obs = _giver_obs({}, force, reset)
+    exact, _ = _policy_obs({})
+    np.testing.assert_array_equal(obs[:, :7], exact[:, :7])  # the same poses, the same conversion
+    ref = np.random.default_rng(0)
+    ref.uniform(-1, 1, (WORLDS, 3))
+    xyzw = Rotation.random(WORLDS, random_state=ref).as_quat()
+    wxyz = xyzw[:, [3, 0, 1, 2]] * np.where(xyzw[:, 3:] < 0, -1.0, 1.0)
+    np.testing.assert_allclose(obs[:, 3:7], wxyz, atol=1e-6)
+    np.testing.assert_array_equal(obs[:, 7], ((force > 0.5) & ~reset).astype(np.float64))
+
+
+def test_giver_noise_is_the_tool_encoders_and_apart_from_the_policy_draws():
+    force, reset = np.zeros(WORLDS, dtype=np.float32), np.zeros(WORLDS, dtype=bool)
+    exact = _giver_obs({}, force, reset)
+    noisy = _giver_obs(STD, force, reset)
+    position, rotation = noisy[:, :3] - exact[:, :3], _rotation_vectors(exact[:, 3:7], noisy[:, 3:7])
+    for error, std in ((position, STD["tool_position"]), (rotation, STD["tool_rotation"])):
+        np.testing.assert_allclose(error.std(axis=0), std, rtol=0.03)
+    np.testing.assert_array_equal(noisy[:, 7], 0.0)
+    # Same seed and step as the policy group's tool pose: a shared stream would repeat its draws exactly.
+    policy_exact, policy_noisy = _policy_obs(STD)
+    tool_error = policy_noisy[:, :3] - policy_exact[:, :3]
+    correlation = np.corrcoef(np.concatenate([tool_error, position], axis=1).T)[:3, 3:]
+    np.testing.assert_allclose(correlation, 0.0, atol=0.05)
 
 
 @pytest.mark.slow
