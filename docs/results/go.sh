@@ -9,7 +9,8 @@
 #   bash .gpu/go.sh imit "OVERRIDES"       DAgger with the scripted receiver's evaluations alongside, then the
 #                                          imitation's on the four objects with and without moving_giver
 #   bash .gpu/go.sh ppo CKPT SECONDS ["A" "B"]  two PPO trainings from CKPT at 8192 worlds at once (overrides A
-#                                          and B; default: adaptive and fixed rate), evaluated like imit
+#                                          and B, a later resume=... wins; default: adaptive and fixed rate),
+#                                          evaluated like imit with their observation overrides
 #   bash .gpu/go.sh eval NAME CKPT ["OVERRIDES"]  CKPT (a checkpoint or run dir) evaluated like imit, with
 #                                          the evaluation OVERRIDES (say obs_noise=sensor), into ev/NAME_*
 #   bash .gpu/go.sh pack                   $OUT/results.tar.xz (no checkpoints, no eval.mcap) and
@@ -49,6 +50,10 @@ evaluate_four() {  # evaluate_four PREFIX OVERRIDES...: the four objects with an
     evaluate "${prefix}_${obj}_moving" "$@" object=$obj perturbation=moving_giver &
   done
   wait
+}
+
+observation_overrides() {  # the training overrides an evaluation needs too: the observation groups the actor reads
+  local o; for o in "$@"; do [[ $o == task.*_obs=* || $o == agent.obs_groups* ]] && echo "$o"; done
 }
 
 case ${1:?paper|resume|one|tables|imit|ppo|eval|pack} in
@@ -108,8 +113,9 @@ ppo)
   python -m handover.train "${common[@]}" "${over_a[@]}" hydra.run.dir="$runs/ppo_a" > "$runs/ppo_a.log" 2>&1 &
   python -m handover.train "${common[@]}" "${over_b[@]}" hydra.run.dir="$runs/ppo_b" > "$runs/ppo_b.log" 2>&1 &
   wait; stamp "ppo done"
-  evaluate_four ppo_a checkpoint="$runs/ppo_a"
-  evaluate_four ppo_b checkpoint="$runs/ppo_b"
+  mapfile -t obs_a < <(observation_overrides "${over_a[@]}"); mapfile -t obs_b < <(observation_overrides "${over_b[@]}")
+  evaluate_four ppo_a checkpoint="$runs/ppo_a" "${obs_a[@]}"
+  evaluate_four ppo_b checkpoint="$runs/ppo_b" "${obs_b[@]}"
   ;;
 eval)
   name=${2:?name}; start=${3:?checkpoint}; read -r -a over <<< "${4:-}"

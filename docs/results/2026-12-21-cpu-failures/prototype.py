@@ -33,7 +33,14 @@ def carry_to(change) -> None:
 
 
 def first_episode_endings(env, policy) -> collections.Counter:
-    """Run ``policy`` (observations -> actions) in ``env`` until every world's first episode ended."""
+    """Run ``policy`` (observations -> actions) in ``env`` until every world's first episode ended; the count
+    of each ending."""
+    return collections.Counter(first_episode_labels(env, policy))
+
+
+def first_episode_labels(env, policy) -> list[str]:
+    """Run ``policy`` (observations -> actions) in ``env`` until every world's first episode ended; each world's
+    ending."""
     views, bodies = env.task_views(), env.scene.torch_views()
     obs = env.reset()["policy"]
     first = torch.zeros(env.num_envs, dtype=torch.int32)
@@ -47,18 +54,18 @@ def first_episode_endings(env, policy) -> collections.Counter:
                        bool(views["grasped"][w]))  # fmt: skip
         ended = pending & (dones > 0)
         first[ended] = views["outcome"][ended].to(first.dtype)
-    endings = collections.Counter()
+    labels = []
     for w in range(env.num_envs):
         bits, (distance, force, grasped) = int(first[w]), last[w]
         if bits & ek.OUTCOME_SUCCESS:
-            endings["success"] += 1
+            labels.append("success")
         elif bits & ek.OUTCOME_TIMEOUT and not grasped:
-            endings["timeout not grasped"] += 1
+            labels.append("timeout not grasped")
         elif bits & ek.OUTCOME_TIMEOUT:
             at_target = distance < env.cfg.task.success_distance and force > 0
-            endings["timeout at target, giver touching" if at_target else "timeout short of target"] += 1
+            labels.append("timeout at target, giver touching" if at_target else "timeout short of target")
         elif bits & ek.OUTCOME_DROP:
-            endings["drop after grasp" if grasped else "drop"] += 1
+            labels.append("drop after grasp" if grasped else "drop")
         else:
-            endings["other"] += 1
-    return endings
+            labels.append("other")
+    return labels

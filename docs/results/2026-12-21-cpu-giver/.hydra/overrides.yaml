@@ -1,0 +1,7 @@
+- sim=cpu
+- num_envs=32
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- scripted.grasp_shift=0.02
+- task.giver_obs=true
+- agent.obs_groups.actor=[policy,giver]
+- agent.obs_groups.critic=[policy,giver]
