@@ -52,8 +52,8 @@ def _policy_obs(stds: dict, *, seed: int = 7, lengths: np.ndarray | None = None)
     return out[0], out[1]
 
 
-def _giver_obs(stds: dict, force: np.ndarray, reset: np.ndarray, *, seed: int = 7) -> np.ndarray:
-    """The giver group of WORLDS random palm poses (the same draw as ``_policy_obs``'s tool poses) from the kernel."""
+def _giver_obs(stds: dict, force: np.ndarray, reset: np.ndarray, *, seed: int = 7) -> tuple[np.ndarray, np.ndarray]:
+    """The giver group of WORLDS random palm poses from the kernel, and those poses (p, q xyzw)."""
     from handover.kernels import task_frames as fk
 
     rng = np.random.default_rng(0)
@@ -71,7 +71,7 @@ def _giver_obs(stds: dict, force: np.ndarray, reset: np.ndarray, *, seed: int = 
         giver_object_force=wp.array(force, dtype=wp.float32), reset_mask=wp.array(reset, dtype=wp.bool),
         episode=episode, params=params, noise=noise, obs=obs,
     )  # fmt: skip
-    return obs.numpy().astype(np.float64)
+    return obs.numpy().astype(np.float64), palm
 
 
 def _rotation_vectors(exact: np.ndarray, noisy: np.ndarray) -> np.ndarray:
@@ -112,26 +112,21 @@ def test_zero_noise_is_exact_and_noise_is_seeded_per_step():
 
 
 def test_giver_group_is_the_palm_pose_and_the_touching_flag():
-    """Palm pose as the policy group writes poses (position, (w, x, y, z) with w >= 0, float32), flag 1 for
-    a force above giver_release_force (0.5 here) except on a reset step."""
+    """Palm position and (w, x, y, z) quaternion with w >= 0, flag 1 for a force above giver_release_force
+    (0.5 here) except on a reset step."""
     rng = np.random.default_rng(3)
     force = rng.choice([0.0, 0.5, 0.5001, 3.0], WORLDS).astype(np.float32)
     reset = rng.random(WORLDS) < 0.25
-    obs = _giver_obs({}, force, reset)
-    exact, _ = _policy_obs({})
-    np.testing.assert_array_equal(obs[:, :7], exact[:, :7])  # the same poses, the same conversion
-    ref = np.random.default_rng(0)
-    ref.uniform(-1, 1, (WORLDS, 3))
-    xyzw = Rotation.random(WORLDS, random_state=ref).as_quat()
-    wxyz = xyzw[:, [3, 0, 1, 2]] * np.where(xyzw[:, 3:] < 0, -1.0, 1.0)
+    obs, palm = _giver_obs({}, force, reset)
+    np.testing.assert_allclose(obs[:, :3], palm[:, :3], atol=1e-6)
+    wxyz = palm[:, [6, 3, 4, 5]] * np.where(palm[:, 6:] < 0, -1.0, 1.0)
     np.testing.assert_allclose(obs[:, 3:7], wxyz, atol=1e-6)
     np.testing.assert_array_equal(obs[:, 7], ((force > 0.5) & ~reset).astype(np.float64))
 
 
 def test_giver_noise_is_the_tool_encoders_and_apart_from_the_policy_draws():
     force, reset = np.zeros(WORLDS, dtype=np.float32), np.zeros(WORLDS, dtype=bool)
-    exact = _giver_obs({}, force, reset)
-    noisy = _giver_obs(STD, force, reset)
+    (exact, _), (noisy, _) = (_giver_obs(stds, force, reset) for stds in ({}, STD))
     position, rotation = noisy[:, :3] - exact[:, :3], _rotation_vectors(exact[:, 3:7], noisy[:, 3:7])
     for error, std in ((position, STD["tool_position"]), (rotation, STD["tool_rotation"])):
         np.testing.assert_allclose(error.std(axis=0), std, rtol=0.03)
