@@ -22,6 +22,9 @@ giver_obs: false             # add the `giver` group: giver palm pose, giver han
 # --- frames (TASK.md §4, §6)
 grasp_frame_quat: [0.70710678, 0.0, 0.0, 0.70710678]  # grasp frame in the object frame (x, y, z, w)
 hand_frame_offset: [0.031, 0.0, -0.0356]  # [m] back frame -> hand frame, in the tool (palm) frame
+grasp_end_inset: null        # [m] set: the grasp frame this far inside each object's lower end face, replacing
+                             # object.grasp_offset (0.05: 0.175 m from the centre on the long objects, 0.125 m
+                             # on the short ones, where the 0.175 m is the end face; beyond the paper)
 # --- episode end (TASK.md §9)
 drop_height: 0.25            # [m] object centre below this: fail
 tool_min_height: 0.1         # [m] receiver tool below this: fail

@@ -10,7 +10,7 @@
 #                                          imitation's on the four objects with and without moving_giver
 #   bash .gpu/go.sh ppo CKPT SECONDS ["A" "B"]  two PPO trainings from CKPT at 8192 worlds at once (overrides A
 #                                          and B, a later resume=... wins; default: adaptive and fixed rate),
-#                                          evaluated like imit with their observation overrides
+#                                          evaluated like imit with their task overrides (observation groups, grasp frame)
 #   bash .gpu/go.sh eval NAME CKPT ["OVERRIDES"]  CKPT (a checkpoint or run dir) evaluated like imit, with
 #                                          the evaluation OVERRIDES (say obs_noise=sensor), into ev/NAME_*
 #   bash .gpu/go.sh pack                   $OUT/results.tar.xz (no checkpoints, no eval.mcap) and
@@ -52,8 +52,8 @@ evaluate_four() {  # evaluate_four PREFIX OVERRIDES...: the four objects with an
   wait
 }
 
-observation_overrides() {  # the training overrides an evaluation needs too: the observation groups the actor reads
-  local o; for o in "$@"; do [[ $o == task.*_obs=* || $o == agent.obs_groups* ]] && echo "$o"; done
+task_overrides() {  # the training overrides an evaluation needs too: the actor's observation groups, the grasp frame
+  local o; for o in "$@"; do [[ $o == task.*_obs=* || $o == agent.obs_groups* || $o == task.grasp_end_inset=* ]] && echo "$o"; done
 }
 
 case ${1:?paper|resume|one|tables|imit|ppo|eval|pack} in
@@ -113,9 +113,9 @@ ppo)
   python -m handover.train "${common[@]}" "${over_a[@]}" hydra.run.dir="$runs/ppo_a" > "$runs/ppo_a.log" 2>&1 &
   python -m handover.train "${common[@]}" "${over_b[@]}" hydra.run.dir="$runs/ppo_b" > "$runs/ppo_b.log" 2>&1 &
   wait; stamp "ppo done"
-  mapfile -t obs_a < <(observation_overrides "${over_a[@]}"); mapfile -t obs_b < <(observation_overrides "${over_b[@]}")
-  evaluate_four ppo_a checkpoint="$runs/ppo_a" "${obs_a[@]}"
-  evaluate_four ppo_b checkpoint="$runs/ppo_b" "${obs_b[@]}"
+  mapfile -t task_a < <(task_overrides "${over_a[@]}"); mapfile -t task_b < <(task_overrides "${over_b[@]}")
+  evaluate_four ppo_a checkpoint="$runs/ppo_a" "${task_a[@]}"
+  evaluate_four ppo_b checkpoint="$runs/ppo_b" "${task_b[@]}"
   ;;
 eval)
   name=${2:?name}; start=${3:?checkpoint}; read -r -a over <<< "${4:-}"

@@ -5,7 +5,7 @@ layers are committed, so simulation needs neither the network nor the converter.
 """
 
 from handover.assets.build import ASSETS_DIR, build, object_usd_path, robot_usd_path, schema_resolvers
-from handover.assets.objects import OBJECT_MASS, OBJECT_PRIM, OBJECTS
+from handover.assets.objects import OBJECT_MASS, OBJECT_PRIM, OBJECTS, object_length
 from handover.assets.robots import (
     FINGER_BASE_LINKS,
     FINGERS,
@@ -39,6 +39,7 @@ __all__ = [
     "SENSOR_LINKS",
     "RobotSpec",
     "build",
+    "object_length",
     "object_usd_path",
     "robot_usd_path",
     "schema_resolvers",

@@ -33,6 +33,13 @@ OBJECTS = MappingProxyType(
 ``length`` [m]. The long axis is the body's local z; the origin is the centre of the shape."""
 
 
+def object_length(name: str) -> float:
+    """Extent of object ``name`` along its long axis (local z) [m]."""
+    check_object(name)
+    spec = OBJECTS[name]
+    return spec["size"][2] if spec["shape"] == "box" else spec["length"]
+
+
 def check_object(name: str) -> None:
     """Raise ``ValueError`` naming the allowed objects if ``name`` is not one of them."""
     if name not in OBJECTS:

@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from handover.assets.robots import HAND_JOINTS
+from handover.assets import HAND_JOINTS, object_length
 from handover.kernels import RewardConfig
 from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict
 
@@ -56,6 +56,10 @@ class TaskConfig:
     """Also return the ``giver`` observation group: the giver's palm pose and whether it touches the object."""
     grasp_frame_quat: tuple[float, float, float, float] = (0.70710678, 0.0, 0.0, 0.70710678)
     """Grasp frame orientation in the object frame (x, y, z, w)."""
+    grasp_end_inset: float | None = None
+    """[m] if set, the grasp frame sits this far inside every object's lower end face, replacing
+    ``object.grasp_offset`` (0.05: TASK.md's 0.175 m from the centre on the 0.45 m objects, 0.125 m on the
+    0.35 m ones, whose end face the 0.175 m is; beyond the paper)."""
     hand_frame_offset: tuple[float, float, float] = (0.031, 0.0, -0.0356)
     """Back frame to hand frame [m], in the tool frame."""
     drop_height: float = 0.25
@@ -201,6 +205,16 @@ def _plain(cfg: Any) -> dict:
     return OmegaConf.to_container(cfg, resolve=True)  # type: ignore[return-value]
 
 
+def _grasp_offset_from_end(object_name: str, inset: Any) -> float:
+    """The grasp frame's offset from the centre [m] (negative: towards the lower end) ``inset`` inside the lower
+    end face of ``object_name``."""
+    half = 0.5 * object_length(object_name)
+    if isinstance(inset, bool) or not isinstance(inset, int | float) or not 0.0 <= inset <= half:
+        raise ValueError(f"task.grasp_end_inset must be null or a number in [0, {half}] [m] (half the length of "
+                         f"{object_name}), got {inset!r}")
+    return -(half - inset)
+
+
 def env_config(cfg: Any) -> EnvConfig:
     """Build an :class:`EnvConfig` from the composed app config (groups as in ``conf/``).
 
@@ -218,10 +232,13 @@ def env_config(cfg: Any) -> EnvConfig:
     if task.log_interval is None:
         agent = values.get("agent") or {}
         task.log_interval = int(agent.get("num_steps_per_env", 1))
+    obj = from_dict(ObjectConfig, values["object"])
+    if task.grasp_end_inset is not None:
+        obj.grasp_offset = _grasp_offset_from_end(obj.name, task.grasp_end_inset)
     return EnvConfig(
         sim=from_dict(SimConfig, values["sim"]),
         scene=from_dict(SceneConfig, values["scene"]),
-        object=from_dict(ObjectConfig, values["object"]),
+        object=obj,
         reward=RewardConfig.from_dict(values["reward"]),
         task=task,
         perturbation=from_dict(PerturbationConfig, values["perturbation"]),

@@ -21,7 +21,11 @@ from tensordict import TensorDict
 
 def object_configs(cfg: DictConfig) -> dict[str, DictConfig]:
     """Per object of ``cfg.objects`` (conf/object presets), ``cfg`` with that ``object`` group and no
-    ``objects`` list; ``cfg`` itself under its own object when the list is empty or absent."""
+    ``objects`` list; ``cfg`` itself under its own object when the list is empty or absent. The ``object.*``
+    values in which ``cfg.object`` differs from its own preset (the command line's, say ``object.mass=0.1``)
+    apply to every object."""
+    from omegaconf import OmegaConf
+
     from handover.sim.config import group_preset
 
     objects = list(cfg.get("objects") or [])
@@ -29,10 +33,13 @@ def object_configs(cfg: DictConfig) -> dict[str, DictConfig]:
         return {cfg.object.name: cfg}
     if len(set(objects)) < len(objects):
         raise ValueError(f"objects={objects} names an object twice")
+    given = OmegaConf.to_container(cfg.object, resolve=True)
+    preset = OmegaConf.to_container(group_preset("object", cfg.object.name))
+    changed = {key: value for key, value in given.items() if preset.get(key) != value}
     configs = {}
     for name in objects:
         configs[name] = copy.deepcopy(cfg)
-        configs[name].object = group_preset("object", name)
+        configs[name].object = OmegaConf.merge(group_preset("object", name), changed)
         configs[name].objects = []
     return configs
 

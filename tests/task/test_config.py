@@ -21,6 +21,20 @@ def test_defaults_mirror_the_yaml():
 
 
 @pytest.mark.parametrize(
+    ("object_name", "offset"),
+    [("prism", -0.175), ("cylinder", -0.175), ("short_prism", -0.125), ("short_cylinder", -0.125)],
+)
+def test_grasp_end_inset_replaces_the_grasp_offset_on_every_object(object_name, offset):
+    """TASK.md §4's 0.175 m from the centre on every object; with the inset, 5 cm inside the lower end face of
+    each (TASK.md §7 lengths 0.45 and 0.35 m)."""
+    from handover.task import env_config
+
+    assert env_config(env_cfg(object_name=object_name)).object.grasp_offset == -0.175
+    inset = env_config(env_cfg(object_name=object_name, grasp_end_inset=0.05))
+    assert inset.object.grasp_offset == pytest.approx(offset)
+
+
+@pytest.mark.parametrize(
     ("edit", "message"),
     [
         (lambda c: c["task"].update(bogus=1), r"unknown TaskConfig keys \['bogus'\]"),
@@ -31,6 +45,9 @@ def test_defaults_mirror_the_yaml():
         (lambda c: c["task"].update(giver_release_speed=0.0), r"giver_release_speed must be a number > 0 \[rad/s\]"),
         (lambda c: c["task"].update(object_max_distance=float("nan")), r"object_max_distance must be a number > 0"),
         (lambda c: c["task"].update(object_max_distance=".inf"), r"got '\.inf' \(on the command line: inf, not"),
+        (lambda c: c["task"].update(grasp_end_inset=-0.01), r"null or a number in \[0, 0\.225\]"),
+        (lambda c: c["task"].update(grasp_end_inset=0.3), r"grasp_end_inset .* length of prism\), got 0\.3"),
+        (lambda c: c["task"].update(grasp_end_inset="5cm"), r"got '5cm'"),
         (lambda c: c["perturbation"].update(name="shaking"), "allowed: none, moving_giver"),
         (lambda c: c.pop("reward"), r"lacks the groups \['reward'\]"),
     ],

@@ -288,3 +288,22 @@ def test_giver_group_reports_the_palm_pose_and_the_grip_the_policy_group_unchang
         torch.testing.assert_close(obs["giver"][:, :7], torch.cat([palm[:, :3], wxyz], dim=1))
         assert (with_giver.scene.torch_views()["giver_object_force"] > 0).all()
         assert obs["giver"][:, 7].tolist() == [1.0, 1.0]
+
+
+def test_grasp_end_inset_moves_the_grasp_frame_along_the_object():
+    """``task.grasp_end_inset=0.05`` puts the short prism's grasp frame 0.125 m from its centre towards the lower
+    end (5 cm inside its end face), instead of the 0.175 m (its end face) of ``object.grasp_offset``."""
+    from scipy.spatial.transform import Rotation
+
+    from handover.task import make_env
+
+    env = make_env(env_cfg(num_envs=2, object_name="short_prism", grasp_end_inset=0.05))
+    env.step(torch.zeros(2, 9))
+    views, body_q = env.task_views(), env.scene.torch_views()["body_q"].double().numpy()
+    palm_world, obj = body_q[:, env.scene.giver.palm_body], body_q[:, env.scene.object_body]
+    palm_base, grasp_base = views["giver"].double().numpy(), views["grasp"].double().numpy()
+    # The receiver base frame in the world, from the giver palm's pose in both frames.
+    base_r = Rotation.from_quat(palm_world[:, 3:]) * Rotation.from_quat(palm_base[:, 3:]).inv()
+    grasp_world = palm_world[:, :3] + base_r.apply(grasp_base[:, :3] - palm_base[:, :3])
+    in_object = Rotation.from_quat(obj[:, 3:]).inv().apply(grasp_world - obj[:, :3])
+    np.testing.assert_allclose(in_object, [[0.0, 0.0, -0.125]] * 2, atol=1e-5)

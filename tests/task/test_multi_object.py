@@ -33,6 +33,15 @@ def test_object_configs_swap_the_object_group_only():
     assert list(object_configs(compose_config([], "imitate"))) == ["prism"]
 
 
+def test_object_overrides_apply_to_every_object():
+    """``object.mass=0.1`` with a list gives every object that mass; each keeps its own calibrated grasp."""
+    cfg = compose_config(["objects=[cylinder,short_prism]", "object.mass=0.1"], "imitate")
+    for name, object_cfg in object_configs(cfg).items():
+        preset = compose_config([f"object={name}"], "imitate").object
+        assert object_cfg.object.mass == 0.1 and object_cfg.object.name == name
+        assert object_cfg.object.giver_hand_q == preset.giver_hand_q != cfg.object.giver_hand_q
+
+
 @pytest.mark.parametrize(("objects", "message"), [
     ("[prism,sphere]", r"object 'sphere' is not one of cylinder, prism, short_cylinder, short_prism"),
     ("[prism,prism]", r"objects=\['prism', 'prism'\] names an object twice"),
