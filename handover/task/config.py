@@ -58,8 +58,8 @@ class TaskConfig:
     """Grasp frame orientation in the object frame (x, y, z, w)."""
     grasp_end_inset: float | None = None
     """[m] if set, the grasp frame sits this far inside every object's lower end face, replacing
-    ``object.grasp_offset`` (0.05: TASK.md's 0.175 m from the centre on the 0.45 m objects, 0.125 m on the
-    0.35 m ones, whose end face the 0.175 m is; beyond the paper)."""
+    ``object.grasp_offset`` (beyond the paper). 0.05 keeps TASK.md's 0.175 m from the centre on the 0.45 m
+    objects and gives 0.125 m on the 0.35 m ones, where the 0.175 m is the end face itself."""
     hand_frame_offset: tuple[float, float, float] = (0.031, 0.0, -0.0356)
     """Back frame to hand frame [m], in the tool frame."""
     drop_height: float = 0.25
