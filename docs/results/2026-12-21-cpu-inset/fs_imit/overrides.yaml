@@ -1,0 +1,7 @@
+- sim=cpu
+- num_envs=32
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- scripted.grasp_shift=0.02
+- scripted.finger_shift=0.01
+- scripted.settled_flexion=1.40
+- task.grasp_end_inset=0.05
