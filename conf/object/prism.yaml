@@ -1,7 +1,7 @@
 # Hydra group `object` (TASK.md §7); mirrors handover.sim.config.ObjectConfig. Shape and size
 # come from the USD layer assets_usd/objects/prism.usda (handover.assets.OBJECTS).
 name: prism
-mass: 0.00025        # [kg] the paper's code: 0.25 g; e.g. object.mass=0.1 for a realistic object
+mass: 0.00025        # [kg] the paper's code: 0.25 g; a realistic 0.1 is too heavy for the receiver hand (docs/task.md)
 friction: 2.0        # Coulomb, object-hand contacts take the larger of the two (hands: 1.0); docs/deviations.md
 grasp_offset: -0.175 # grasp frame on the long axis from the centre [m] (TASK.md §4)
 # The giver's grasp on this object, a rest state of the simulation calibrated by
