@@ -1,0 +1,6 @@
+- sim=cpu
+- num_envs=32
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- scripted.grasp_shift=0.02
+- task.critic_obs=true
+- agent.obs_groups.critic=[policy,critic]
