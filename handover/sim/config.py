@@ -94,8 +94,8 @@ class ObjectConfig:
     name: str
     """One of ``handover.assets.OBJECTS`` (whose USD layer gives shape and size)."""
     mass: float = 0.00025
-    """[kg]: the paper's code used 0.25 g; ``object.mass=0.1`` gives a realistic object, which the receiver hand's
-    drives do not hold by its end (docs/task.md, "Limits found")."""
+    """[kg]: the paper's code used 0.25 g; ``object.mass=0.1`` gives a realistic object, under whose weight the
+    receiver hand's drives give way when it is held by its end (docs/task.md, "Limits found")."""
     friction: float = 1.0
     grasp_offset: float = -0.175
     """Grasp frame origin on the long axis from the centre [m] (TASK.md §4: 0.175 m)."""
