@@ -1,0 +1,6 @@
+- object=prism
+- save_interval=25
+- reward=dq
+- seed=2
+- num_envs=1024
+- time_budget_s=290

@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/dq_s0]
+- episodes=256

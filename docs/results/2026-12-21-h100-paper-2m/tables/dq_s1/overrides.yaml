@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/dq_s1]
+- episodes=256

@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/dq_s2]
+- episodes=256

@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/euler_s0]
+- episodes=256

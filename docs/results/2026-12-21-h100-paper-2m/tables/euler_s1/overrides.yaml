@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/euler_s1]
+- episodes=256

@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/euler_s2]
+- episodes=256

@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/matrix_s0]
+- episodes=256

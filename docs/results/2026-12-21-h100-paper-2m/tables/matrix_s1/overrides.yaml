@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/matrix_s1]
+- episodes=256

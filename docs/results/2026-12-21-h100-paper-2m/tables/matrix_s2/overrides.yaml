@@ -1,0 +1,2 @@
+- runs=[/tmp/runs/matrix_s2]
+- episodes=256

@@ -1,0 +1,3 @@
+- episodes=1024
+- checkpoint=/tmp/runs/ppo_a
+- object=cylinder

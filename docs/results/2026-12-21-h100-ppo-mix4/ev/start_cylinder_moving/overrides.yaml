@@ -1,0 +1,4 @@
+- episodes=1024
+- checkpoint=/tmp/runs/ppo_a
+- object=cylinder
+- perturbation=moving_giver

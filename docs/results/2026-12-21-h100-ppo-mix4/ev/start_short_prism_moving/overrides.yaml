@@ -1,0 +1,4 @@
+- episodes=1024
+- checkpoint=/tmp/runs/ppo_a
+- object=short_prism
+- perturbation=moving_giver
