@@ -15,15 +15,23 @@
 #                                          the evaluation OVERRIDES (say obs_noise=sensor), into ev/NAME_*
 #   bash .gpu/go.sh pack                   $OUT/results.tar.xz (no checkpoints, no eval.mcap) and
 #                                          $OUT/checkpoints.tar (each run's latest model_*.pt)
+#   bash .gpu/go.sh cache PART N           stash PART, one of the N pieces of a kernel cache (`split` of a tar.xz
+#                                          of `handover.precompile`'s CUBINs, too large to travel in one call);
+#                                          exit 3 until all N are there, then unpack them into /tmp/wcache
 # To cut a mode short use plain `timeout N bash .gpu/go.sh ...` (SIGTERM to the whole group): the jobs a mode
 # starts with & ignore SIGINT (non-interactive bash), so `timeout -s INT` would stop go.sh and leave them running.
 set -u
+if [ "${1:-}" = cache ]; then
+  part=${2:?part}; parts=${3:?number of parts}
+  mkdir -p /tmp/wcache-parts /tmp/wcache && cp "$part" /tmp/wcache-parts/
+  have=$(ls /tmp/wcache-parts | wc -l)
+  if [ "$have" -lt "$parts" ]; then echo "have $have of $parts cache parts"; exit 3; fi
+  cat /tmp/wcache-parts/* | tar -xJ -C /tmp/wcache
+  echo "kernel cache: $(find /tmp/wcache -name '*.cubin' | wc -l) CUBINs"; exit 0
+fi
 source /tmp/site.env
 export PYTHONPATH=$PWD:${PYTHONPATH:-}
 export WARP_CACHE_PATH=/tmp/wcache
-if [ -f .gpu/wcache.tar.xz ] && [ ! -f /tmp/wcache/.unpacked ]; then
-  mkdir -p /tmp/wcache && tar -xJf .gpu/wcache.tar.xz -C /tmp/wcache && touch /tmp/wcache/.unpacked
-fi
 runs=/tmp/runs
 mkdir -p "$runs" "$OUT"
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv > "$OUT/gpu.txt"
