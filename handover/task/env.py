@@ -414,17 +414,31 @@ class HandoverEnv(VecEnv):
             log.info("curriculum: giver box level %.2f (success %.2f over %d episodes)", self.curriculum_level,
                      success_rate, episodes)  # fmt: skip
 
-    def state_dict(self) -> dict[str, float]:
-        """Env state a resumed run restores (saved in the checkpoints): the curriculum level."""
-        return {"curriculum_level": self.curriculum_level}
+    def state_dict(self) -> dict:
+        """Env state a resumed run restores (saved in the checkpoints): the curriculum and its level; nothing
+        without a curriculum."""
+        if self.cfg.curriculum.name == "none":
+            return {}
+        return {"curriculum": self.cfg.curriculum.name, "curriculum_level": self.curriculum_level}
 
     def load_state_dict(self, state: dict) -> None:
         """Restore what :meth:`state_dict` returned; takes effect from the next resets. From a multi-object
         run's state (by object, :class:`~handover.task.multi_object.MultiObjectEnv`) this object's entry;
-        none there (the run did not train on it) keeps the configured start."""
+        none there (the run did not train on it) keeps the configured start.
+
+        A level is restored only into the curriculum that reached it: a run started from a checkpoint of
+        another curriculum, or of none (``handover.imitate``'s), begins at ``curriculum.start_level``."""
         state = state.get(self.cfg.object.name, state)
-        if "curriculum_level" in state:
-            self._set_curriculum_level(float(state["curriculum_level"]))
+        name = self.cfg.curriculum.name
+        if name == "none" or "curriculum_level" not in state:
+            return
+        saved = state.get("curriculum")
+        if saved != name:
+            origin = f"curriculum={saved}'s" if saved else "a checkpoint's without the curriculum's name"
+            log.info("curriculum: level %.2f is %s, not curriculum=%s's; starting at %.2f",
+                     state["curriculum_level"], origin, name, self.curriculum_level)  # fmt: skip
+            return
+        self._set_curriculum_level(float(state["curriculum_level"]))
 
     # ------------------------------------------------------------------ inspection
     def task_views(self) -> dict[str, torch.Tensor]:

@@ -23,6 +23,11 @@ def _curriculum_env(**curriculum):
     return make_env(cfg)
 
 
+def _saved(level: float) -> dict:
+    """The env state a giver_box run saves at ``level``."""
+    return {"curriculum": "giver_box", "curriculum_level": level}
+
+
 def _drawn_distances(env, resets: int = 6) -> np.ndarray:
     """Box distances of the bank entries drawn by ``resets`` full resets."""
     drawn = []
@@ -48,7 +53,7 @@ def test_box_distance_is_the_rms_of_the_offsets_over_the_half_widths(env):
 
 def test_level_limits_the_draws_to_the_nearest_entries_and_grows_on_success(env):
     distances = np.sort(env.bank.box_distance)
-    env.load_state_dict({"curriculum_level": 0.1})
+    env.load_state_dict(_saved(0.1))
     nearest = distances[math.ceil(0.1 * len(distances)) - 1]
     assert (_drawn_distances(env) <= nearest).all()
 
@@ -61,12 +66,12 @@ def test_level_limits_the_draws_to_the_nearest_entries_and_grows_on_success(env)
     assert (wider <= distances[math.ceil(0.3 * len(distances)) - 1]).all() and wider.max() > nearest
     for _ in range(10):
         env._advance_curriculum(success_rate=1.0, episodes=100)
-    assert env.curriculum_level == 1.0 and env.state_dict() == {"curriculum_level": 1.0}
+    assert env.curriculum_level == 1.0 and env.state_dict() == _saved(1.0)
     assert _drawn_distances(env, resets=20).max() > distances[len(distances) // 2]
 
 
 def test_log_reports_the_level(env):
-    env.load_state_dict({"curriculum_level": 0.5})
+    env.load_state_dict(_saved(0.5))
     _, _, _, extras = env.step(torch.zeros(WORLDS, 9))
     assert extras["log"]["/curriculum/level"] == 0.5
 
@@ -80,6 +85,21 @@ def test_without_curriculum_draws_cover_the_bank_in_bank_order():
     assert env._bank_draw_count.numpy().tolist() == [entries] and env.curriculum_level == 1.0
     env.reset()
     assert "/curriculum/level" not in env.step(torch.zeros(WORLDS, 9))[3]["log"]
+    assert env.state_dict() == {}
+    env.load_state_dict(_saved(0.3))  # a curriculum run resumed without one draws from the whole bank
+    assert env._bank_draw_count.numpy().tolist() == [entries] and env.curriculum_level == 1.0
+
+
+def test_a_level_is_restored_only_into_the_curriculum_that_reached_it(env, caplog):
+    """PPO from ``handover.imitate``'s checkpoint (no curriculum: level 1) with ``curriculum=giver_box`` must
+    start at the bottom of the box, not at the imitation's full box."""
+    env.load_state_dict(_saved(0.5))
+    with caplog.at_level("INFO", logger="handover.task.env"):
+        env.load_state_dict({"curriculum_level": 1.0})  # a checkpoint that does not name its curriculum
+        env.load_state_dict({"curriculum": "other", "curriculum_level": 1.0})
+    assert env.curriculum_level == pytest.approx(0.5)
+    assert "level 1.00 is a checkpoint's without the curriculum's name, not curriculum=giver_box's" in caplog.text
+    assert "level 1.00 is curriculum=other's, not curriculum=giver_box's; starting at 0.50" in caplog.text
 
 
 @pytest.mark.parametrize(
@@ -103,9 +123,9 @@ def test_bad_curriculum_fails_clearly(edit, message):
 
 
 def test_a_multi_object_state_gives_this_object_its_own_level(env):
-    env.load_state_dict({"prism": {"curriculum_level": 0.3}, "cylinder": {"curriculum_level": 0.7}})
+    env.load_state_dict({"prism": _saved(0.3), "cylinder": _saved(0.7)})
     assert env.curriculum_level == pytest.approx(0.3)
-    env.load_state_dict({"cylinder": {"curriculum_level": 0.7}})  # a run that did not train on the prism
+    env.load_state_dict({"cylinder": _saved(0.7)})  # a run that did not train on the prism
     assert env.curriculum_level == pytest.approx(0.3)
 
 
@@ -115,8 +135,8 @@ def test_acting_with_a_checkpoint_keeps_the_configured_level(env, tmp_path):
     from handover.sim.config import compose_config
 
     agent = compose_config([]).agent
-    env.load_state_dict({"curriculum_level": 0.4})
+    env.load_state_dict(_saved(0.4))
     acting_runner(agent, env, "cpu").save(str(tmp_path / "model.pt"))
-    env.load_state_dict({"curriculum_level": 1.0})
+    env.load_state_dict(_saved(1.0))
     acting_runner(agent, env, "cpu").load(str(tmp_path / "model.pt"))
     assert env.curriculum_level == 1.0

@@ -17,8 +17,8 @@ WORLDS = 2
 OBJECTS = ("cylinder", "short_prism")
 
 
-def single_env(name: str, **task):
-    return make_env(env_cfg(num_envs=WORLDS, seed=5, object_name=name, **task))
+def single_env(name: str, curriculum: str = "none", **task):
+    return make_env(env_cfg(num_envs=WORLDS, seed=5, object_name=name, curriculum=curriculum, **task))
 
 
 def test_object_configs_swap_the_object_group_only():
@@ -88,11 +88,12 @@ def test_episode_lengths_are_assigned_per_object():
 
 
 def test_state_goes_to_its_object_or_to_every_object():
-    multi = MultiObjectEnv({name: single_env(name) for name in OBJECTS})
-    multi.load_state_dict({"cylinder": {"curriculum_level": 0.25}})
-    assert multi.state_dict() == {"cylinder": {"curriculum_level": 0.25}, "short_prism": {"curriculum_level": 1.0}}
-    multi.load_state_dict({"curriculum_level": 0.5})  # a single-object run's checkpoint
-    assert multi.state_dict() == {name: {"curriculum_level": 0.5} for name in OBJECTS}
+    multi = MultiObjectEnv({name: single_env(name, curriculum="giver_box") for name in OBJECTS})
+    saved = {"curriculum": "giver_box", "curriculum_level": 0.25}
+    multi.load_state_dict({"cylinder": saved})
+    assert multi.state_dict() == {"cylinder": saved, "short_prism": {**saved, "curriculum_level": 0.1}}
+    multi.load_state_dict({**saved, "curriculum_level": 0.5})  # a single-object run's checkpoint
+    assert multi.state_dict() == {name: {**saved, "curriculum_level": 0.5} for name in OBJECTS}
 
 
 def test_bad_actions_and_mismatched_envs_are_refused():
