@@ -156,9 +156,10 @@ class CurriculumConfig:
     """``giver_box``: resets draw the giver pose from the bank entries nearest the box centre first.
 
     The bank is ordered by each entry's distance from the centre (RMS of its six offsets over their
-    half-widths); resets draw from the first ``level`` fraction of it. At every log read where at
-    least ``min_episodes`` episodes ended with a success rate of ``success_threshold`` or more, the
-    level grows by ``step``, up to 1 (the whole box). ``none``: the whole box from the start.
+    half-widths); resets draw from the first ``level`` fraction of it. Each time ``min_episodes`` more
+    episodes have ended (over as many log reads, one per PPO iteration, as that takes), the level grows
+    by ``step`` if their success rate is ``success_threshold`` or more, up to 1 (the whole box).
+    ``none``: the whole box from the start.
     """
 
     name: str = "none"

@@ -403,16 +403,26 @@ class HandoverEnv(VecEnv):
     def _set_curriculum_level(self, level: float) -> None:
         """Draw resets from the first ``level`` fraction of the ordered bank (at least one entry)."""
         self.curriculum_level = min(1.0, level)
+        self._curriculum_window = [0.0, 0]  # successes and episodes ended since the level was last judged
         entries = self._bank_draw_order.shape[0]
         count = max(1, min(entries, math.ceil(self.curriculum_level * entries - 1e-9)))
         self._on_warp_stream(lambda: self._bank_draw_count.fill_(count))
 
     def _advance_curriculum(self, success_rate: float, episodes: int) -> None:
+        """Add one log read's endings to the current window; once it holds ``min_episodes``, raise the level if
+        its success rate reaches the threshold, and start a new window. Windows span reads because one read
+        (one iteration) ends only a few episodes with few worlds (CPU runs)."""
         c = self.cfg.curriculum
-        if episodes >= c.min_episodes and success_rate >= c.success_threshold and self.curriculum_level < 1.0:
+        self._curriculum_window[0] += success_rate * episodes
+        self._curriculum_window[1] += episodes
+        successes, ended = self._curriculum_window
+        if ended < c.min_episodes:
+            return
+        self._curriculum_window = [0.0, 0]
+        if successes / ended >= c.success_threshold and self.curriculum_level < 1.0:
             self._set_curriculum_level(self.curriculum_level + c.step)
             log.info("curriculum: giver box level %.2f (success %.2f over %d episodes)", self.curriculum_level,
-                     success_rate, episodes)  # fmt: skip
+                     successes / ended, ended)  # fmt: skip
 
     def state_dict(self) -> dict:
         """Env state a resumed run restores (saved in the checkpoints): the curriculum and its level; nothing

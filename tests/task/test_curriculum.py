@@ -70,6 +70,19 @@ def test_level_limits_the_draws_to_the_nearest_entries_and_grows_on_success(env)
     assert _drawn_distances(env, resets=20).max() > distances[len(distances) // 2]
 
 
+def test_small_reads_add_up_to_a_window(env):
+    """With few worlds an iteration ends fewer than min_episodes (4 here) episodes: the level is judged on the
+    sum of several reads, and a window that fails starts the next one afresh."""
+    env.load_state_dict(_saved(0.1))
+    env._advance_curriculum(success_rate=1.0, episodes=2)
+    assert env.curriculum_level == pytest.approx(0.1)
+    env._advance_curriculum(success_rate=0.0, episodes=3)  # window of 5: success 0.4
+    env._advance_curriculum(success_rate=1.0, episodes=2)  # a new window of 2
+    assert env.curriculum_level == pytest.approx(0.1)
+    env._advance_curriculum(success_rate=0.5, episodes=2)  # window of 4: success 0.75
+    assert env.curriculum_level == pytest.approx(0.3)
+
+
 def test_log_reports_the_level(env):
     env.load_state_dict(_saved(0.5))
     _, _, _, extras = env.step(torch.zeros(WORLDS, 9))
