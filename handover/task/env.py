@@ -421,8 +421,8 @@ class HandoverEnv(VecEnv):
         self._curriculum_window = [0.0, 0]
         if successes / ended >= c.success_threshold and self.curriculum_level < 1.0:
             self._set_curriculum_level(self.curriculum_level + c.step)
-            log.info("curriculum: giver box level %.2f (success %.2f over %d episodes)", self.curriculum_level,
-                     successes / ended, ended)  # fmt: skip
+            log.info("curriculum: %s giver box level %.2f (success %.2f over %d episodes)", self.cfg.object.name,
+                     self.curriculum_level, successes / ended, ended)  # fmt: skip
 
     def state_dict(self) -> dict:
         """Env state a resumed run restores (saved in the checkpoints): the curriculum and its level; nothing
