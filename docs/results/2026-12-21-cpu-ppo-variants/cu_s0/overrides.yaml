@@ -1,0 +1,17 @@
+- sim=cpu
+- num_envs=64
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- resume=docs/results/2026-12-17-cpu-mix4/imitation.pt
+- fixed_actor_normalizer=true
+- critic_warmup_iterations=10
+- agent.algorithm.learning_rate=1e-4
+- max_iterations=178
+- save_interval=10
+- task.success_counts_as_timeout=true
+- reward.manipulation_needs_hold=true
+- scripted.grasp_shift=0.02
+- expert.coef=0.1
+- expert.decay=0.98
+- task.grasp_end_inset=0.05
+- seed=0
+- curriculum=giver_box
