@@ -104,8 +104,8 @@ def test_without_curriculum_draws_cover_the_bank_in_bank_order():
 
 
 def test_a_level_is_restored_only_into_the_curriculum_that_reached_it(env, caplog):
-    """PPO from ``handover.imitate``'s checkpoint (no curriculum: level 1) with ``curriculum=giver_box`` must
-    start at the bottom of the box, not at the imitation's full box."""
+    """PPO from ``handover.imitate``'s checkpoint (no curriculum: level 1) with ``curriculum=giver_box`` must not
+    take over that level, the whole box."""
     env.load_state_dict(_saved(0.5))
     with caplog.at_level("INFO", logger="handover.task.env"):
         env.load_state_dict({"curriculum_level": 1.0})  # a checkpoint that does not name its curriculum
