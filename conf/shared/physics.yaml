@@ -22,3 +22,7 @@ receiver_arm_drive: {stiffness: 800.0, damping: 10.0, effort: 87.0}
 receiver_hand_drive: {stiffness: 3.0, damping: 0.03, effort: 0.5}
 giver_arm_drive: {stiffness: 800.0, damping: 40.0, effort: 87.0}
 giver_hand_drive: {stiffness: 3.0, damping: 2.0, effort: 0.5}
+# Coulomb friction of every shape of each robot (the converted menagerie geoms: 1.0); a contact takes the
+# larger of its two shapes' (MuJoCo's rule), so with an object of lower friction these decide each hand's grip.
+giver_friction: 1.0
+receiver_friction: 1.0

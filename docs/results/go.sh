@@ -60,8 +60,12 @@ evaluate_four() {  # evaluate_four PREFIX OVERRIDES...: the four objects with an
   wait
 }
 
-task_overrides() {  # the training overrides an evaluation needs too: the actor's observation groups, the grasp frame
-  local o; for o in "$@"; do [[ $o == task.*_obs=* || $o == agent.obs_groups* || $o == task.grasp_end_inset=* ]] && echo "$o"; done
+task_overrides() {  # the training overrides an evaluation needs too: the actor's observation groups, the grasp
+  # frame, the contact frictions
+  local o; for o in "$@"; do
+    [[ $o == task.*_obs=* || $o == agent.obs_groups* || $o == task.grasp_end_inset=* || $o == sim.*_friction=* \
+       || $o == object.friction=* ]] && echo "$o"
+  done
 }
 
 case ${1:?paper|resume|one|tables|imit|ppo|eval|pack} in

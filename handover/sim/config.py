@@ -80,6 +80,17 @@ class SimConfig:
     """The giver arm, which holds its pose or tracks the slow moving-giver target."""
     giver_hand_drive: DriveConfig = field(default_factory=lambda: _drive(3.0, 2.0, 0.5))
     """The giver hand, which holds still and then opens to a fixed pose: more damping opens it gently."""
+    giver_friction: float = 1.0
+    """Coulomb friction of every giver shape (the converted menagerie geoms have 1.0). A contact takes the larger
+    of its two shapes' (MuJoCo's rule), so it only lowers the giver's grip on an object of lower friction."""
+    receiver_friction: float = 1.0
+    """Coulomb friction of every receiver shape, as ``giver_friction``."""
+
+    def __post_init__(self) -> None:
+        for name in ("giver_friction", "receiver_friction"):
+            value = getattr(self, name)
+            if not value >= 0:
+                raise ValueError(f"sim.{name} must be a friction coefficient >= 0, got {value!r}")
 
     @property
     def control_dt(self) -> float:

@@ -117,8 +117,12 @@ class HandoverScene:
         world = newton.ModelBuilder()
         newton.solvers.SolverMuJoCo.register_custom_attributes(world)
         spans: dict[str, tuple[int, int]] = {}
-        for robot, base in ((GIVER, cfg.giver_base_pos), (RECEIVER, cfg.receiver_base_pos)):
-            b0 = world.body_count
+        robots = (
+            (GIVER, cfg.giver_base_pos, self.sim_cfg.giver_friction),
+            (RECEIVER, cfg.receiver_base_pos, self.sim_cfg.receiver_friction),
+        )
+        for robot, base, friction in robots:
+            b0, s0 = world.body_count, world.shape_count
             world.add_usd(
                 str(robot_usd_path(robot.name)),
                 xform=wp.transform(wp.vec3(*base), wp.quat_identity()),
@@ -126,6 +130,8 @@ class HandoverScene:
                 schema_resolvers=schema_resolvers(),
             )
             spans[robot.name] = (b0, world.body_count)
+            for s in range(s0, world.shape_count):
+                world.shape_material_mu[s] = friction
         b0, s0, c0 = world.body_count, world.shape_count, world.joint_coord_count
         object_path = str(object_usd_path(self.object_cfg.name))
         world.add_usd(object_path, load_visual_shapes=False, schema_resolvers=schema_resolvers())

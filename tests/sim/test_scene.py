@@ -155,6 +155,30 @@ def test_no_self_contacts_at_home_pose(scene):
     assert not self_contacts
 
 
+def test_robot_frictions_reach_the_solver_geoms():
+    """``sim.giver_friction`` and ``sim.receiver_friction`` set every shape of their robot, the object keeps
+    ``object.friction``, in the MuJoCo model that decides the contacts."""
+    from handover.sim.scene import HandoverScene
+
+    sim, scene_cfg, obj = _configs(giver_friction=0.3, receiver_friction=1.7)
+    scene = HandoverScene(sim, scene_cfg, obj)
+    geom_to_shape = scene.solver.mjc_geom_to_newton_shape.numpy()[0]
+    friction = scene.solver.mjw_model.geom_friction.numpy().reshape(-1, len(geom_to_shape), 3)[0, :, 0]
+    body = scene.model.shape_body.numpy()
+    labels = scene.model.body_label
+    expected = {"giver": 0.3, "receiver": 1.7, "object": obj.friction}
+    seen = set()
+    for geom, shape in enumerate(geom_to_shape):
+        if shape < 0 or body[shape] < 0:  # the ground
+            continue
+        part = labels[body[shape]].strip("/").split("/")[0]
+        np.testing.assert_allclose(friction[geom], expected[part], rtol=1e-6, err_msg=labels[body[shape]])
+        seen.add(part)
+    assert seen == set(expected)
+    with pytest.raises(ValueError, match=r"sim.giver_friction must be a friction coefficient >= 0, got -0.5"):
+        _configs(giver_friction=-0.5)
+
+
 def test_graph_replay_matches_eager_stepping():
     from handover.sim.scene import HandoverScene
 
