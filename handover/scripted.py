@@ -67,9 +67,10 @@ class ScriptedReceiver:
     """First synergy at this: the hand is closed on the object."""
     settled_flexion: float = 1.45
     """Second synergy at this, the first closed: carry. The second synergy goes on closing for about 30
-    steps after the first is stopped by the object, the observable clock by which the giver's hand has
-    let go (it opens at 2 rad/s from the grasp; the timer version carrying at once handed over 76.6 %
-    instead of 85.9 %)."""
+    steps after the first is stopped by the object (the timer version carrying at once handed the prism over
+    in 76.6 % instead of 85.9 %). It is no clock of the giver's release: when the carry begins, the giver's
+    opened hand still touches the object in 97 % of the cylinder worlds, and 1.20, carrying sooner, drops
+    the cylinders less (docs/task.md, "The scripted receiver")."""
     gain: float = 0.8
     """Fraction of the remaining pose error commanded per step."""
     carry_speed: float = 0.2
