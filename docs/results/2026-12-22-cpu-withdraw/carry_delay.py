@@ -1,8 +1,8 @@
 """The scripted receiver holding still for STEPS more policy steps once it would carry:
 ``python carry_delay.py STEPS OBJECT [OVERRIDES...]`` (192 worlds, each world's first episode).
 
-The receiver starts carrying when its second finger synergy has settled (``scripted.settled_flexion``), its
-observable clock for the giver's hand having let go. Here each world keeps closing with the arm still for STEPS
+The receiver starts carrying when its second finger synergy has settled (``scripted.settled_flexion``), meant
+as the observable clock of the giver's release. Here each world keeps closing with the arm still for STEPS
 more steps first (a per-world counter: a prototype, not the stateless controller). Also printed: in how many
 worlds the giver's hand still touched the object on the step the carry would have begun, and on the step it did.
 STEPS 0 is the receiver as is."""
