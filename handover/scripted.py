@@ -69,8 +69,9 @@ class ScriptedReceiver:
     """Second synergy at this, the first closed: carry. The second synergy goes on closing for about 30
     steps after the first is stopped by the object (the timer version carrying at once handed the prism over
     in 76.6 % instead of 85.9 %). It is no clock of the giver's release: when the carry begins, the giver's
-    opened hand still touches the object in 97 % of the cylinder worlds, and 1.20, carrying sooner, drops
-    the cylinders less (docs/task.md, "The scripted receiver")."""
+    opened hand still touches the object in 97 % of the cylinder worlds. 1.20, carrying sooner, drops the
+    cylinders less but pulls the prism through the giver's fingers (interpenetrations), so neither value suits
+    every object (docs/task.md, "The scripted receiver")."""
     gain: float = 0.8
     """Fraction of the remaining pose error commanded per step."""
     carry_speed: float = 0.2

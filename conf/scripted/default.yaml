@@ -11,7 +11,7 @@ funnel_width: 3.0          # misalignment (in tolerances beyond one) over which 
 close_tolerance: 0.006     # [m] hand frame this near its grasp point, aligned: close, arm still
 closing_flexion: 1.1       # [rad] first synergy past this: closing has begun (the preshape stops at 1.0)
 closed_flexion: 1.4        # [rad] first synergy at this: closed on the object
-settled_flexion: 1.45      # [rad] second synergy at this, the first closed: carry (1.20, sooner, drops the cylinders less)
+settled_flexion: 1.45      # [rad] second synergy at this, the first closed: carry (1.20 drops the cylinders less, pulls the prism through the giver)
 gain: 0.8                  # fraction of the remaining pose error commanded per step
 carry_speed: 0.2           # action limit while carrying (0.37 m/s along an axis)
 preshape: [1.0, 0.8, 0.8]  # [rad] synergy means the fingers curl to while approaching
