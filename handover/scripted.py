@@ -11,15 +11,16 @@ each world's first episode. Overrides are Hydra overrides of ``conf/imitate.yaml
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import torch
 from omegaconf import DictConfig
 
 from handover import rotations as rot
-from handover.sim.config import node_to
+from handover.sim.config import group_choices, node_to
 
 APPROACH, CLOSE, CARRY = range(3)
 
@@ -80,6 +81,13 @@ class ScriptedReceiver:
     (docs/evaluation.md). At 0.3 a quarter of the evaluated handovers were indeterminations."""
     preshape: tuple[float, float, float] = (1.0, 0.8, 0.8)
     """Synergy means [rad] the hand curls to while approaching: the fingers stay clear of the object."""
+    by_object: dict[str, dict[str, float]] = field(default_factory=dict)
+    """Per object (a conf/object preset's name), values that replace the ones above in that object's worlds.
+    ``+scripted.by_object.cylinder.settled_flexion=1.2 +scripted.by_object.short_cylinder.settled_flexion=1.2``
+    (``+``: Hydra adds keys to the empty mapping) carries the cylinders sooner, where they drop less, and the
+    prisms at 1.45, which 1.20 pulls through the giver's fingers. The policy sees no object identity, so an
+    actor imitating such an expert must tell the objects apart by what it does see (docs/task.md, "The
+    scripted receiver")."""
 
     def __post_init__(self) -> None:
         positive = ("pre_grasp_distance", "position_tolerance", "rotation_tolerance", "funnel_width",
@@ -89,6 +97,23 @@ class ScriptedReceiver:
                 raise ValueError(f"scripted.{name}={getattr(self, name)!r} must be > 0")
         if len(self.preshape) != 3:
             raise ValueError(f"scripted.preshape={list(self.preshape)} must hold 3 synergy means")
+        objects = group_choices("object")
+        values = sorted(f.name for f in dataclasses.fields(self) if f.name != "by_object")
+        for name, replaced in self.by_object.items():
+            if name not in objects:
+                raise ValueError(f"scripted.by_object names object {name!r}; allowed: {objects}")
+            unknown = sorted(set(replaced) - set(values))
+            if unknown:
+                raise ValueError(f"scripted.by_object.{name} replaces unknown values {unknown}; allowed: {values}")
+            try:
+                self.for_object(name)
+            except ValueError as error:
+                raise ValueError(f"scripted.by_object.{name}: {error}") from None
+
+    def for_object(self, name: str) -> ScriptedReceiver:
+        """This receiver with ``by_object[name]``'s values (itself where ``by_object`` names no ``name``)."""
+        replaced = self.by_object.get(name)
+        return dataclasses.replace(self, by_object={}, **replaced) if replaced else self
 
     def act(self, obs: torch.Tensor, hand_in_tool: torch.Tensor, target: torch.Tensor, *, translation_step: float,
             rotation_step: float) -> torch.Tensor:  # fmt: skip
@@ -162,10 +187,11 @@ def _pose_from_obs(obs: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
 
 
 class ScriptedPolicy:
-    """The scripted receiver bound to one env: ``policy(obs)`` gives actions from the policy observations."""
+    """The scripted receiver bound to one env, with its object's ``by_object`` values: ``policy(obs)`` gives
+    actions from the policy observations."""
 
     def __init__(self, env, controller: ScriptedReceiver | None = None):
-        self.controller = controller or ScriptedReceiver()
+        self.controller = (controller or ScriptedReceiver()).for_object(env.cfg.object.name)
         views, task = env.task_views(), env.cfg.task
         # The hand frame is rigid in the tool frame: one world's offset serves all.
         self._hand_in_tool = _relative(views["tool"][0], views["hand"][0])

@@ -15,3 +15,4 @@ settled_flexion: 1.45      # [rad] second synergy at this, the first closed: car
 gain: 0.8                  # fraction of the remaining pose error commanded per step
 carry_speed: 0.2           # action limit while carrying (0.37 m/s along an axis)
 preshape: [1.0, 0.8, 0.8]  # [rad] synergy means the fingers curl to while approaching
+by_object: {}              # per object preset, values above replaced in its worlds: +scripted.by_object.cylinder.settled_flexion=1.2

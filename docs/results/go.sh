@@ -107,7 +107,7 @@ tables)
   ;;
 imit)
   read -r -a over <<< "${2:-}"
-  shift_over=(); for o in "${over[@]}"; do [[ $o == scripted.* ]] && shift_over+=("$o"); done
+  shift_over=(); for o in "${over[@]}"; do [[ $o == scripted.* || $o == +scripted.* ]] && shift_over+=("$o"); done
   stamp "imitate ${over[*]}"
   python -m handover.imitate "${over[@]}" hydra.run.dir="$runs/imit" > "$runs/imit.log" 2>&1 &
   imit=$!

@@ -171,6 +171,23 @@ def test_scripted_receiver_hands_the_prism_over():
     assert rates["success"] >= 0.5 and rates["grasp"] >= 0.8
 
 
+def test_by_object_replaces_values_in_its_objects_worlds_only():
+    """A closed hand whose second synergy (1.3) is past the cylinder's settled flexion but short of the
+    default's: the cylinder's receiver carries, every other object's waits with the arm still."""
+    from handover.scripted import ScriptedReceiver
+
+    receiver = ScriptedReceiver(by_object={"cylinder": {"settled_flexion": 1.2, "carry_speed": 0.3}})
+    cylinder = receiver.for_object("cylinder")
+    assert cylinder == ScriptedReceiver(settled_flexion=1.2, carry_speed=0.3)
+    assert receiver.for_object("prism") == ScriptedReceiver(by_object=receiver.by_object)
+    obs = torch.tensor([_obs(-0.01, 0.0, (1.5, 1.3, 1.0))])
+    target = torch.tensor([[0.0, 0.0, 0.1, 0.0, 0.0, 0.0, 1.0]])
+    torch.testing.assert_close(cylinder.act(obs, HAND_IS_TOOL, target, **STEPS)[0, :6], 0.3 * torch.eye(6)[2])
+    for name in ("prism", "short_cylinder"):
+        waiting = receiver.for_object(name).act(obs, HAND_IS_TOOL, target, **STEPS)
+        torch.testing.assert_close(waiting[0], torch.tensor([0.0] * 6 + [1.0] * 3))
+
+
 @pytest.mark.parametrize("config_name", ["imitate", "evaluate"])
 def test_scripted_group_mirrors_the_receiver(config_name):
     from handover.scripted import ScriptedReceiver, receiver_from_config
@@ -179,15 +196,23 @@ def test_scripted_group_mirrors_the_receiver(config_name):
     assert receiver_from_config(compose_config([], config_name)) == ScriptedReceiver()
     changed = receiver_from_config(compose_config(["scripted.carry_speed=0.3"], config_name))
     assert changed == ScriptedReceiver(carry_speed=0.3)
+    per_object = receiver_from_config(compose_config(["+scripted.by_object.cylinder.settled_flexion=1.2"], config_name))
+    assert per_object == ScriptedReceiver(by_object={"cylinder": {"settled_flexion": 1.2}})
 
 
 @pytest.mark.parametrize(
     ("override", "message"),
     [
-        ("+scripted.speed=1", r"unknown ScriptedReceiver keys \['speed'\]; allowed: \['carry_speed'"),
+        ("+scripted.speed=1", r"unknown ScriptedReceiver keys \['speed'\]; allowed: \['by_object', 'carry_speed'"),
         ("scripted.funnel_width=0", r"scripted.funnel_width=0 must be > 0"),
         ("scripted.carry_speed=-0.2", r"scripted.carry_speed=-0.2 must be > 0"),
         ("scripted.preshape=[1.0,0.8]", r"scripted.preshape=\[1.0, 0.8\] must hold 3 synergy means"),
+        ("+scripted.by_object.cube.settled_flexion=1.2",
+         r"scripted.by_object names object 'cube'; allowed: \['cylinder', 'prism', 'short_cylinder', 'short_prism'\]"),
+        ("+scripted.by_object.cylinder.speed=1",
+         r"scripted.by_object.cylinder replaces unknown values \['speed'\]; allowed: \['carry_speed'"),
+        ("+scripted.by_object.cylinder.by_object={}", r"unknown values \['by_object'\]"),
+        ("+scripted.by_object.prism.carry_speed=0", r"scripted.by_object.prism: scripted.carry_speed=0 must be > 0"),
     ],
 )
 def test_bad_scripted_config_fails_clearly(override, message):
@@ -201,14 +226,16 @@ def test_bad_scripted_config_fails_clearly(override, message):
 def test_scripted_labels_give_each_object_its_own_expert():
     """A MultiObjectEnv's labels are each object's ScriptedPolicy on that object's exact observations, in the
     batch's world order, and they stay so as the worlds move apart."""
-    from handover.scripted import ScriptedPolicy, scripted_labels
+    from handover.scripted import ScriptedPolicy, ScriptedReceiver, scripted_labels
     from handover.task import make_env
     from handover.task.multi_object import MultiObjectEnv
 
     envs = {name: make_env(env_cfg(num_envs=2, seed=3, object_name=name)) for name in ("prism", "cylinder")}
     multi = MultiObjectEnv(envs)
-    labels = scripted_labels(multi)
-    policies = [(env, ScriptedPolicy(env)) for env in envs.values()]
+    receiver = ScriptedReceiver(by_object={"cylinder": {"settled_flexion": 1.2}})
+    labels = scripted_labels(multi, receiver)
+    policies = [(env, ScriptedPolicy(env, receiver)) for env in envs.values()]
+    assert [policy.controller.settled_flexion for _, policy in policies] == [1.45, 1.2]
     for _ in range(3):
         expected = torch.cat([policy(env.exact_policy_observations()) for env, policy in policies])
         got = labels()
