@@ -1,0 +1,4 @@
+- sim=cpu
+- episodes=192
+- checkpoint=docs/results/2026-12-22b-cpu-per-object/expo_s1/model_177.pt
+- object=short_cylinder

@@ -1,0 +1,17 @@
+- sim=cpu
+- num_envs=64
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- resume=docs/results/2026-12-22b-cpu-per-object/imit_po/imitation.pt
+- fixed_actor_normalizer=true
+- critic_warmup_iterations=10
+- agent.algorithm.learning_rate=1e-4
+- save_interval=10
+- task.success_counts_as_timeout=true
+- reward.manipulation_needs_hold=true
+- scripted.grasp_shift=0.02
+- +scripted.by_object.cylinder.settled_flexion=1.20
+- +scripted.by_object.short_cylinder.settled_flexion=1.20
+- expert.coef=0.1
+- expert.decay=0.98
+- seed=0
+- max_iterations=178
