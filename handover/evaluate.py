@@ -1,10 +1,11 @@
 """Evaluate a receiver policy: ``python -m handover.evaluate checkpoint=<path> [object=...] [episodes=100]``.
 
 ``policy=scripted`` evaluates the hand-written receiver (:mod:`handover.scripted`) instead of a
-checkpoint. The policy acts deterministically (the actor's mean) in ``min(episodes, max_worlds)``
-worlds; world ``w`` contributes its first ``episodes // worlds`` (+1 for the first ``episodes % worlds``
-worlds) episodes, each classified by :func:`handover.evaluation.classify_episode` (TASK.md §10,
-docs/evaluation.md). The output dir (the Hydra run dir) gets ``eval.json`` (counts, percentages, 95 %
+checkpoint. The policy acts deterministically (the actor's mean; ``actions=sampled``: drawn from its
+distribution, as in the training rollouts) in ``min(episodes, max_worlds)`` worlds; world ``w``
+contributes its first ``episodes // worlds`` (+1 for the first ``episodes % worlds`` worlds) episodes,
+each classified by :func:`handover.evaluation.classify_episode` (TASK.md §10, docs/evaluation.md).
+The output dir (the Hydra run dir) gets ``eval.json`` (counts, percentages, 95 %
 Wilson intervals, thresholds, per-episode records), ``eval.md`` (the table), ``eval.mcap`` (channel
 ``episodes``: one row per episode; channel ``distances``: per step, of every world in an evaluated
 episode, ``grasped``, the receiver-hand sensors touching the object, the giver-object contact force
@@ -47,9 +48,10 @@ def _checkpoint_policy(cfg: DictConfig, env, device: str):
     path = resolve_checkpoint(to_absolute_path(str(cfg.checkpoint)))
     runner = acting_runner(cfg.agent, env, device)
     runner.load(str(path))  # CheckpointMismatchError names the tensors of another obs size
-    log.info("policy: %s (iteration %s)", path, runner.current_learning_iteration)
+    log.info("policy: %s (iteration %s), actions %s", path, runner.current_learning_iteration, cfg.actions)
     policy = runner.get_inference_policy(device)
-    return lambda obs: policy(obs.to(device)).to(env.device)  # MLPModel: the mean unless asked to sample
+    sampled = cfg.actions == "sampled"
+    return lambda obs: policy(obs.to(device), stochastic_output=sampled).to(env.device)
 
 
 def _scripted_policy(cfg: DictConfig, env):
@@ -61,6 +63,8 @@ def _scripted_policy(cfg: DictConfig, env):
 
 
 EVAL_FILES = ("eval.json", "eval.md", "eval.mcap")
+ACTIONS = ("mean", "sampled")
+"""How a checkpoint's actor acts: its mean, or drawn from its Gaussian (the training rollouts' way)."""
 
 
 def episode_quota(episodes: int, worlds: int):
@@ -86,6 +90,10 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
 
     if cfg.policy not in ("checkpoint", "scripted"):
         raise ValueError(f"policy must be checkpoint or scripted, got {cfg.policy!r}")
+    if cfg.actions not in ACTIONS:
+        raise ValueError(f"actions must be one of {', '.join(ACTIONS)}, got {cfg.actions!r}")
+    if cfg.policy == "scripted" and cfg.actions != "mean":
+        raise ValueError(f"actions={cfg.actions} needs policy=checkpoint: the scripted receiver has no distribution")
     if cfg.episodes < 1 or cfg.max_worlds < 1:
         raise ValueError(f"episodes={cfg.episodes} and max_worlds={cfg.max_worlds} must be >= 1")
     worlds = min(int(cfg.episodes), int(cfg.max_worlds))
@@ -148,14 +156,17 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
 
     records = tracker.records()
     summary = summarize(records, thresholds)
-    summary["config"] = {"policy": cfg.policy, "checkpoint": cfg.checkpoint, "object": cfg.object.name,
-                         "perturbation": cfg.perturbation.name, "reward": cfg.reward.distance, "seed": cfg.seed,
+    summary["config"] = {"policy": cfg.policy, "checkpoint": cfg.checkpoint, "actions": cfg.actions,
+                         "object": cfg.object.name, "perturbation": cfg.perturbation.name,
+                         "reward": cfg.reward.distance, "seed": cfg.seed,
                          "episode_length": env.max_episode_length, "worlds": worlds,
                          "speed_window_steps": tracker.window_steps, "gamma": tracker.gamma}  # fmt: skip
     summary["episode_records"] = [{**asdict(r), "outcome": classify_episode(r, thresholds)} for r in records]
     run_dir.mkdir(parents=True, exist_ok=True)
     write_new(run_dir / "eval.json", json.dumps(summary, indent=2))
     title = f"Evaluation: {cfg.policy} on {cfg.object.name}, perturbation {cfg.perturbation.name}"
+    if cfg.actions == "sampled":
+        title += ", actions sampled"
     table = markdown_table(summary, title)
     write_new(run_dir / "eval.md", table)
     metadata = {**run_metadata(), "config": {"yaml": OmegaConf.to_yaml(cfg, resolve=True)}}

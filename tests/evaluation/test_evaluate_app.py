@@ -193,3 +193,37 @@ def test_checkpoint_of_another_observation_size_is_refused(tmp_path):
     with pytest.raises(CheckpointMismatchError, match=mismatch):
         run_evaluation(cfg, tmp_path)
     assert not (tmp_path / "eval.json").exists()
+
+
+def test_sampled_actions_are_drawn_around_the_mean(tmp_path):
+    """``actions=sampled`` draws each action from the checkpoint's Gaussian (here its initial std of 1), centred on
+    the action ``actions=mean`` repeats exactly."""
+    from handover.evaluate import _checkpoint_policy
+
+    cfg = compose_evaluate(*SMALL, f"checkpoint={tmp_path / 'model_0.pt'}")
+    _save_checkpoint(cfg, {"policy": POLICY_OBS_DIM}, tmp_path / "model_0.pt")
+    env = _ObsOnlyEnv({"policy": POLICY_OBS_DIM})
+    obs = TensorDict({"policy": torch.randn(2, POLICY_OBS_DIM, generator=torch.Generator().manual_seed(0))},
+                     batch_size=[2])  # fmt: skip
+    mean_policy = _checkpoint_policy(cfg, env, "cpu")
+    cfg.actions = "sampled"
+    sampled_policy = _checkpoint_policy(cfg, env, "cpu")
+    with torch.inference_mode():
+        mean = mean_policy(obs)
+        torch.testing.assert_close(mean_policy(obs), mean, rtol=0, atol=0)
+        draws = torch.stack([sampled_policy(obs) for _ in range(4000)])
+    assert draws.shape == (4000, 2, 9)
+    torch.testing.assert_close(draws.mean(0), mean, rtol=0, atol=4 / 4000**0.5)  # 4 standard errors
+    torch.testing.assert_close(draws.std(0), torch.ones_like(mean), rtol=0, atol=0.05)
+
+
+@pytest.mark.parametrize(("overrides", "message"), [
+    (["actions=noisy"], r"actions must be one of mean, sampled, got 'noisy'"),
+    (["policy=scripted", "actions=sampled"], r"actions=sampled needs policy=checkpoint"),
+])  # fmt: skip
+def test_bad_actions_are_refused_before_anything_is_written(tmp_path, overrides, message):
+    from handover.evaluate import run_evaluation
+
+    with pytest.raises(ValueError, match=message):
+        run_evaluation(compose_evaluate(*SMALL, "checkpoint=unused.pt", *overrides), tmp_path / "eval")
+    assert not (tmp_path / "eval").exists()

@@ -1,0 +1,6 @@
+- sim=cpu
+- episodes=192
+- checkpoint=docs/results/2026-12-22b-h200-per-object/seg3/ppo_a/model_232.pt
+- object=prism
+- actions=sampled
+- task.grasp_end_inset=0.05

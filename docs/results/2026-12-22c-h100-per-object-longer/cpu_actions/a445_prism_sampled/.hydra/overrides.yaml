@@ -1,0 +1,6 @@
+- sim=cpu
+- episodes=192
+- checkpoint=docs/results/2026-12-22c-h100-per-object-longer/seg3/ppo_a/model_445.pt
+- object=prism
+- actions=sampled
+- task.grasp_end_inset=0.05

@@ -1,0 +1,17 @@
+- num_envs=8192
+- time_budget_s=370
+- save_interval=25
+- resume=docs/results/2026-12-22b-h200-per-object/seg3/ppo_a/model_232.pt
+- fixed_actor_normalizer=true
+- critic_warmup_iterations=10
+- agent.algorithm.learning_rate=1e-4
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- num_envs=2048
+- task.success_counts_as_timeout=true
+- reward.manipulation_needs_hold=true
+- scripted.grasp_shift=0.02
+- expert.coef=0.1
+- expert.decay=0.98
+- task.grasp_end_inset=0.05
+- +scripted.by_object.cylinder.settled_flexion=1.20
+- +scripted.by_object.short_cylinder.settled_flexion=1.20
