@@ -19,6 +19,7 @@ hand_fixed_q: {ffj0: 0.0, mfj0: 0.0, rfj0: 0.0, thj1: 0.0}
 synergy_obs_rounding: 0.1    # [rad] each joint rounded to this before the group mean (code); 0 = off
 critic_obs: false            # add the privileged `critic` group (velocities, contacts, phase, giver)
 giver_obs: false             # add the `giver` group: giver palm pose, giver hand touching the object (beyond the paper)
+object_obs: false            # add the `object` group: the object's shape (1 cylinder, 0 box), length, width [m] (beyond the paper)
 # --- frames (TASK.md §4, §6)
 grasp_frame_quat: [0.70710678, 0.0, 0.0, 0.70710678]  # grasp frame in the object frame (x, y, z, w)
 hand_frame_offset: [0.031, 0.0, -0.0356]  # [m] back frame -> hand frame, in the tool (palm) frame

@@ -54,6 +54,9 @@ class TaskConfig:
     """Also return the privileged ``critic`` observation group."""
     giver_obs: bool = False
     """Also return the ``giver`` observation group: the giver's palm pose and whether it touches the object."""
+    object_obs: bool = False
+    """Also return the ``object`` observation group: which object is handed over, as its shape (1 cylinder,
+    0 box), length and width [m], the same on every step (beyond the paper)."""
     grasp_frame_quat: tuple[float, float, float, float] = (0.70710678, 0.0, 0.0, 0.70710678)
     """Grasp frame orientation in the object frame (x, y, z, w)."""
     grasp_end_inset: float | None = None

@@ -19,7 +19,7 @@ import warp as wp
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
-from handover.assets import FINGER_BASE_LINKS, HAND_JOINTS, SENSOR_LINKS
+from handover.assets import FINGER_BASE_LINKS, HAND_JOINTS, OBJECTS, SENSOR_LINKS, object_length
 from handover.kernels import (
     REWARD_TERM_NAMES,
     contact_layout,
@@ -44,6 +44,8 @@ log = logging.getLogger(__name__)
 
 ACTION_DIM = 9
 POLICY_OBS_DIM = 17
+OBS_GROUPS = ("policy", "critic", "giver", "object")
+"""The observation groups, in the order ``get_observations`` returns those the config asks for."""
 SUCCESS_KEY = "/episode/success"
 """The ``extras["log"]`` key of the success rate of ended episodes (the curriculum's signal)."""
 SENSOR_CLASSES = tuple(
@@ -52,6 +54,14 @@ SENSOR_CLASSES = tuple(
     for link in SENSOR_LINKS
 )  # fmt: skip
 """Contact-weight class of each receiver sensor link (TASK.md §6): finger bases are ``other``."""
+
+
+def object_features(name: str) -> tuple[float, float, float]:
+    """The ``object`` observation group of object ``name``: shape (1.0 cylinder, 0.0 box), length and width [m]."""
+    spec = OBJECTS[name]
+    cylinder = spec["shape"] == "cylinder"
+    width = 2.0 * spec["radius"] if cylinder else spec["size"][0]
+    return float(cylinder), object_length(name), width
 
 
 class HandoverEnv(VecEnv):
@@ -135,6 +145,8 @@ class HandoverEnv(VecEnv):
         for group, obs in (("critic", self._critic_obs), ("giver", self._giver_obs)):
             if obs is not None:
                 self._t[group] = wp.to_torch(obs)
+        if cfg.task.object_obs:  # a constant of the env: no kernel, copied out like the others
+            self._t["object"] = torch.tensor([object_features(cfg.object.name)], device=self.device).repeat(n, 1)
         self._graph = None
         self._step_count = 0
         self.reset()
@@ -334,8 +346,9 @@ class HandoverEnv(VecEnv):
         self._t["length"].copy_(value)
 
     def get_observations(self) -> TensorDict:
-        """Fresh copies of the observation groups: ``policy`` (N, 17) and, if configured, ``critic`` and ``giver``."""
-        groups = {group: self._t[group].clone() for group in ("policy", "critic", "giver") if group in self._t}
+        """Fresh copies of the observation groups: ``policy`` (N, 17) and, if configured, ``critic``, ``giver``
+        and ``object``."""
+        groups = {group: self._t[group].clone() for group in OBS_GROUPS if group in self._t}
         return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
 
     def exact_policy_observations(self) -> torch.Tensor:

@@ -290,6 +290,28 @@ def test_giver_group_reports_the_palm_pose_and_the_grip_the_policy_group_unchang
         assert obs["giver"][:, 7].tolist() == [1.0, 1.0]
 
 
+def test_object_group_names_the_object_on_every_step_the_policy_group_unchanged():
+    """``task.object_obs=true`` adds ``object`` (beyond the paper): shape (1 cylinder, 0 box), length and width
+    [m] of TASK.md §7's objects, the same in every world from the reset on."""
+    from handover.task import make_env
+
+    plain = make_env(env_cfg(num_envs=2))
+    prism, short_cylinder = (make_env(env_cfg(num_envs=2, object_name=name, object_obs=True))
+                             for name in ("prism", "short_cylinder"))  # fmt: skip
+    expected = {prism: [0.0, 0.45, 0.035], short_cylinder: [1.0, 0.35, 0.038]}
+    for env, features in expected.items():
+        obs = env.get_observations()
+        assert list(obs.keys()) == ["policy", "object"]
+        torch.testing.assert_close(obs["object"], torch.tensor([features] * 2))
+    short_cylinder.task_views()["grasped"][0] = True  # its world 0's giver hand opens: the group stays
+    for _ in range(3):
+        (obs, *_), (expected_obs, *_) = (e.step(torch.zeros(2, 9)) for e in (prism, plain))
+        assert torch.equal(obs["policy"], expected_obs["policy"])
+        torch.testing.assert_close(obs["object"], torch.tensor([expected[prism]] * 2))
+        torch.testing.assert_close(short_cylinder.step(torch.zeros(2, 9))[0]["object"],
+                                   torch.tensor([expected[short_cylinder]] * 2))  # fmt: skip
+
+
 def test_grasp_end_inset_moves_the_grasp_frame_along_the_object():
     """``task.grasp_end_inset=0.05`` puts the short prism's grasp frame 0.125 m from its centre towards the lower
     end (5 cm inside its end face), instead of the 0.175 m (its end face) of ``object.grasp_offset``."""

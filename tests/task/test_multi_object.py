@@ -119,3 +119,13 @@ def test_make_env_builds_one_env_per_listed_object():
     assert [e.cfg.object.name for e in env.envs.values()] == list(OBJECTS)
     assert env.num_envs == WORLDS * len(OBJECTS) and env.get_observations().batch_size == torch.Size([4])
     assert set(env.cfg) == set(OBJECTS) and env.cfg["cylinder"]["object"]["name"] == "cylinder"
+
+
+def test_object_group_tells_each_objects_worlds_apart():
+    """With ``task.object_obs=true`` each object's block of worlds carries its own ``object`` row, in order."""
+    from handover.task.env import object_features
+
+    multi = MultiObjectEnv({name: single_env(name, object_obs=True) for name in OBJECTS})
+    rows = torch.tensor([object_features(name) for name in OBJECTS]).repeat_interleave(WORLDS, dim=0)
+    torch.testing.assert_close(multi.get_observations()["object"], rows)
+    torch.testing.assert_close(multi.step(torch.zeros(multi.num_envs, 9))[0]["object"], rows)

@@ -1,0 +1,7 @@
+- sim=cpu
+- episodes=96
+- checkpoint=docs/results/2026-12-22c-cpu-object-obs/imit_obj/imitation.pt
+- object=prism
+- task.object_obs=true
+- agent.obs_groups.actor=[policy,object]
+- agent.obs_groups.critic=[policy,object]

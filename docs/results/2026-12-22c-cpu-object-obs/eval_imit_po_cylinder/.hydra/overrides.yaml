@@ -1,0 +1,4 @@
+- sim=cpu
+- episodes=96
+- checkpoint=docs/results/2026-12-22b-cpu-per-object/imit_po/imitation.pt
+- object=cylinder

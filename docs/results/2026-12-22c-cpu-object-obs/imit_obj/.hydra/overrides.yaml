@@ -1,0 +1,9 @@
+- sim=cpu
+- num_envs=32
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- scripted.grasp_shift=0.02
+- +scripted.by_object.cylinder.settled_flexion=1.20
+- +scripted.by_object.short_cylinder.settled_flexion=1.20
+- task.object_obs=true
+- agent.obs_groups.actor=[policy,object]
+- agent.obs_groups.critic=[policy,object]
