@@ -21,8 +21,9 @@ def strip(path: str) -> None:
     tmp = path + ".strip"
     with open(path, "rb") as src, open(tmp, "wb") as dst:
         reader = make_reader(src)
+        header = reader.get_header()
         writer = Writer(dst)
-        writer.start(*_header(reader))
+        writer.start(header.profile, header.library)
         schema_ids, channel_ids = {}, {}
         for schema, channel, message in reader.iter_messages(log_time_order=False):
             if schema is not None and schema.id not in schema_ids:
@@ -43,11 +44,6 @@ def strip(path: str) -> None:
                 )
         writer.finish()
     os.replace(tmp, path)
-
-
-def _header(reader) -> tuple[str, str]:
-    header = reader.get_header()
-    return header.profile, header.library
 
 
 if __name__ == "__main__":
