@@ -211,6 +211,7 @@ def test_sampled_actions_are_drawn_around_the_mean(tmp_path):
     with torch.inference_mode():
         mean = mean_policy(obs)
         torch.testing.assert_close(mean_policy(obs), mean, rtol=0, atol=0)
+        torch.manual_seed(0)  # the draws come from torch's global generator: the same on every run
         draws = torch.stack([sampled_policy(obs) for _ in range(4000)])
     assert draws.shape == (4000, 2, 9)
     torch.testing.assert_close(draws.mean(0), mean, rtol=0, atol=4 / 4000**0.5)  # 4 standard errors
