@@ -11,6 +11,7 @@ defaults:
   - task: default
   - agent: default
   - scripted: default
+  - shared/thresholds@thresholds  # anomalies of a §9 success (TASK.md §10)
   - _self_
 
 seed: 1000            # a seed no run trains with: the giver pose bank (drawn from the seed) is held out
@@ -21,8 +22,3 @@ episodes: 100         # evaluated episodes in all; spread evenly over the worlds
 max_worlds: 1024      # num_envs = min(episodes, max_worlds)
 record: 0             # worlds 0..record-1 are recorded as a USD animation (recording/recording.usdc)
 device: null          # torch device of the policy; null = the env's device
-thresholds:           # anomalies of a §9 success (TASK.md §10); handover.evaluation.Thresholds
-  interpenetration_speed: 0.5  # [m/s] object speed in the giver palm frame while the giver touches it
-  snatch_speed: 1.0            # [m/s] object world speed while the giver touches it
-  contact_force: 0.0           # [N] giver-object force above which the giver touches the object
-  speed_window: 0.1            # [s] both speeds are displacements over this window (whole control steps)

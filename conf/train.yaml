@@ -10,6 +10,7 @@ defaults:
   - task: default
   - agent: default
   - scripted: default          # the expert of expert.coef
+  - shared/thresholds@eval.thresholds
   - _self_
 
 seed: 0
@@ -20,6 +21,10 @@ max_iterations: ${agent.max_iterations} # learning iterations of the whole run, 
 time_budget_s: null   # wall-clock budget [s]; the run stops after the iteration that exceeds it
 resume: null          # null | a run dir (its latest model_<it>.pt) | a checkpoint file
 save_interval: 100    # checkpoint every this many iterations, and after the last one
+eval:                 # held-out evaluation of every checkpoint written (docs/training.md, "Evaluation while training")
+  episodes: 0         # episodes per object, the actor's mean acting, as handover.evaluate runs them; 0: none
+  max_worlds: 1024    # worlds per object: min(episodes, max_worlds)
+  seed: 1000          # the episodes' seed (handover.evaluate's): the same held-out episodes at every checkpoint
 critic_warmup_iterations: 0  # the run's first iterations in which only the critic learns (for resume=<imitation.pt>)
 expert:               # the scripted receiver beside PPO (handover/runner/expert_ppo.py, docs/training.md)
   coef: 0.0           # weight of its actions' negative log-likelihood under the actor, added to PPO's loss; 0: plain PPO

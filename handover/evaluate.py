@@ -33,6 +33,7 @@ from handover.evaluation import (
     Thresholds,
     classify_episode,
     markdown_table,
+    run_episodes,
     summarize,
 )
 
@@ -65,13 +66,6 @@ def _scripted_policy(cfg: DictConfig, env):
 EVAL_FILES = ("eval.json", "eval.md", "eval.mcap")
 ACTIONS = ("mean", "sampled")
 """How a checkpoint's actor acts: its mean, or drawn from its Gaussian (the training rollouts' way)."""
-
-
-def episode_quota(episodes: int, worlds: int):
-    """Episodes each world evaluates, fixed before any is run: ``episodes`` spread evenly over ``worlds``."""
-    import torch
-
-    return episodes // worlds + (torch.arange(worlds) < episodes % worlds).long()
 
 
 def write_new(path: Path, text: str) -> None:
@@ -112,20 +106,17 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     device = cfg.device or str(env.device)
     act = _scripted_policy(cfg, env) if cfg.policy == "scripted" else _checkpoint_policy(cfg, env, device)
 
-    scene = env.scene
-    bodies, views = scene.torch_views(), env.task_views()
-    obj, palm = scene.object_body, scene.giver.palm_body
-    quota = episode_quota(int(cfg.episodes), worlds).to(env.device)
-    tracker = EpisodeTracker(quota, env.cfg.sim.control_dt, thresholds, float(cfg.agent.algorithm.gamma))
+    bodies, views = env.scene.torch_views(), env.task_views()
     recorder = None
     if cfg.record:
         from handover.recording import BodyRecorder
 
-        recorder = BodyRecorder(scene, int(cfg.record))
+        recorder = BodyRecorder(env.scene, int(cfg.record))
     distance_rows = []
 
-    def observe(step: int, measured: torch.Tensor) -> None:
+    def observe(step: int, tracker: EpisodeTracker) -> None:
         """Per-step outputs of the worlds in an evaluated episode (``t``: steps taken in it, 0 = reset state)."""
+        measured = tracker.pending
         if recorder is not None:
             recorder.add(step, bodies["body_q"], measured)
         worlds_now = torch.nonzero(measured).flatten()
@@ -139,28 +130,15 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
                 row.update({f"{frame}_{part}": d[:, c] for c, part in enumerate(DISTANCE_PARTS)})
             distance_rows.append(row)
 
-    obs = env.reset()
-    tracker.start(bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm])
-    observe(0, tracker.pending)
-    success_distance = env.cfg.task.success_distance
-    with torch.inference_mode():
-        # every episode ends by its time-out, so the world with the largest quota finishes in this many steps
-        for step in range(1, int(quota.max()) * env.max_episode_length + 1):
-            obs, rewards, dones, _ = env.step(act(obs))
-            tracker.update(dones, views["outcome"], bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm],
-                           bodies["giver_object_force"], bodies["overflow_count"], rewards,
-                           views["grasp_step"], views["target_distance"][:, 1] < success_distance)  # fmt: skip
-            if not bool(tracker.pending.any()):
-                break
-            observe(step, tracker.pending)
-
-    records = tracker.records()
+    gamma = float(cfg.agent.algorithm.gamma)
+    records = run_episodes(env, act, int(cfg.episodes), thresholds, gamma, observe)
     summary = summarize(records, thresholds)
     summary["config"] = {"policy": cfg.policy, "checkpoint": cfg.checkpoint, "actions": cfg.actions,
                          "object": cfg.object.name, "perturbation": cfg.perturbation.name,
                          "reward": cfg.reward.distance, "seed": cfg.seed,
                          "episode_length": env.max_episode_length, "worlds": worlds,
-                         "speed_window_steps": tracker.window_steps, "gamma": tracker.gamma}  # fmt: skip
+                         "speed_window_steps": thresholds.window_steps(env.cfg.sim.control_dt),
+                         "gamma": gamma}  # fmt: skip
     summary["episode_records"] = [{**asdict(r), "outcome": classify_episode(r, thresholds)} for r in records]
     run_dir.mkdir(parents=True, exist_ok=True)
     write_new(run_dir / "eval.json", json.dumps(summary, indent=2))

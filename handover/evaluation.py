@@ -22,6 +22,7 @@ step has no giver contact by definition, so no success anomaly is missed by that
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import torch
@@ -51,6 +52,10 @@ class Thresholds:
     """[s] both speeds are displacements over this window (whole control steps, at least one) divided by
     it: the 0.25 g object rattles in the grip by about 1 cm per control step, which a one-step finite
     difference reads as 1-3 m/s although the object goes nowhere (docs/evaluation.md)."""
+
+    def window_steps(self, control_dt: float) -> int:
+        """``speed_window`` in whole control steps of ``control_dt`` [s], at least one."""
+        return max(1, round(self.speed_window / control_dt))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -212,7 +217,7 @@ class EpisodeTracker:
 
     def __init__(self, quota: torch.Tensor, control_dt: float, thresholds: Thresholds, gamma: float) -> None:
         self.contact_force, self.quota, self.gamma = thresholds.contact_force, quota, gamma
-        self.window_steps = max(1, round(thresholds.speed_window / control_dt))
+        self.window_steps = thresholds.window_steps(control_dt)
         self.window = self.window_steps * control_dt
         n, slots, device = len(quota), int(quota.max()), quota.device
         self._slot = torch.arange(slots, device=device)
@@ -309,3 +314,79 @@ class EpisodeTracker:
                               discounted_return=cols[6][w][k], grasp_step=cols[7][w][k],
                               return_after_grasp=cols[8][w][k], at_target_touching_giver=cols[9][w][k])
                 for w, quota in enumerate(self.quota.tolist()) for k in range(quota)]  # fmt: skip
+
+
+def episode_quota(episodes: int, worlds: int) -> torch.Tensor:
+    """Episodes each world evaluates, fixed before any is run: ``episodes`` spread evenly over ``worlds``."""
+    return episodes // worlds + (torch.arange(worlds) < episodes % worlds).long()
+
+
+def run_episodes(
+    env,
+    act: Callable,
+    episodes: int,
+    thresholds: Thresholds,
+    gamma: float,
+    observe: Callable[[int, EpisodeTracker], None] | None = None,
+) -> list[EpisodeRecord]:
+    """Act with ``act`` (observations -> actions) in ``env`` (a :class:`~handover.task.env.HandoverEnv`) from
+    :meth:`~handover.task.env.HandoverEnv.restart` until each world finished its :func:`episode_quota` of
+    ``episodes``; returns their records, by world then episode.
+
+    ``restart`` makes the episodes those of the env's seed alone: evaluating twice, or in a fresh env of the same
+    config, runs the same episodes. ``observe(step, tracker)`` is called after the restart (step 0) and after
+    every step on which some world is in an evaluated episode (``tracker.pending``).
+    """
+    bodies, views = env.scene.torch_views(), env.task_views()
+    obj, palm = env.scene.object_body, env.scene.giver.palm_body
+    quota = episode_quota(episodes, env.num_envs).to(env.device)
+    tracker = EpisodeTracker(quota, env.cfg.sim.control_dt, thresholds, gamma)
+    obs = env.restart()
+    tracker.start(bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm])
+    if observe is not None:
+        observe(0, tracker)
+    success_distance = env.cfg.task.success_distance
+    with torch.inference_mode():
+        # every episode ends by its time-out, so the world with the largest quota finishes in this many steps
+        for step in range(1, int(quota.max()) * env.max_episode_length + 1):
+            obs, rewards, dones, _ = env.step(act(obs))
+            tracker.update(dones, views["outcome"], bodies["body_q"][:, obj, :3], bodies["body_q"][:, palm],
+                           bodies["giver_object_force"], bodies["overflow_count"], rewards,
+                           views["grasp_step"], views["target_distance"][:, 1] < success_distance)  # fmt: skip
+            if not bool(tracker.pending.any()):
+                break
+            if observe is not None:
+                observe(step, tracker)
+    return tracker.records()
+
+
+EVAL_OUTCOMES = ("success", "indetermination", "total_success")
+"""The outcomes :class:`HeldOutEvaluation` reports, as fractions of its episodes."""
+
+
+class HeldOutEvaluation:
+    """A policy's mean actions on the same held-out episodes of each env, every time it is called: the evaluation
+    of checkpoints while training (``handover.train`` ``eval``), the one ``handover.evaluate`` makes of a saved
+    checkpoint with the same config, seed, episodes and world count.
+
+    Args:
+        envs: ``{object name: HandoverEnv}``, each of the episodes' seed and world count.
+        episodes: Episodes per env, spread over its worlds as :func:`episode_quota` spreads them.
+        thresholds: The anomalies' thresholds.
+        gamma: Discount of the records' returns (the agent's).
+    """
+
+    def __init__(self, envs: dict, episodes: int, thresholds: Thresholds, gamma: float) -> None:
+        if episodes < 1:
+            raise ValueError(f"episodes={episodes} must be >= 1")
+        self.envs, self.episodes, self.thresholds, self.gamma = envs, episodes, thresholds, gamma
+
+    def __call__(self, policy: Callable) -> dict[str, float]:
+        """``{"<object>/<outcome>": fraction}`` of ``policy`` (observations -> mean actions) over each env's
+        episodes, for the outcomes of :data:`EVAL_OUTCOMES`."""
+        results = {}
+        for name, env in self.envs.items():
+            records = run_episodes(env, policy, self.episodes, self.thresholds, self.gamma)
+            outcomes = summarize(records, self.thresholds)["outcomes"]
+            results.update({f"{name}/{outcome}": outcomes[outcome]["percent"] / 100.0 for outcome in EVAL_OUTCOMES})
+        return results

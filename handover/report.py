@@ -5,6 +5,9 @@
   (``reward.distance`` in the ``config`` metadata record, so seeds of one reward type share a panel).
   A panel shows the mean over seeds, interpolated on a common env-step grid up to the shortest run,
   with a min-max band.
+- ``held_out_curves.png``, from every given training run that evaluated its checkpoints (``handover.train
+  eval.episodes=N``, channel ``Eval`` of its metrics): one panel per object, the total success of the actor's
+  mean on the held-out episodes against env steps, a line per run (beyond the paper).
 - ``distance_minimisation.png`` (Fig. 7) and ``distance_minimisation.json``, from every ``eval.mcap``
   in or below the given dirs (``handover.evaluate`` and ``handover.tables`` outputs): per reward type a
   row of three panels, global, translational and rotational d(hand frame, grasp frame) in that reward's
@@ -97,6 +100,41 @@ def reward_figure(run_dirs: list[Path]):
         ax.grid(alpha=0.3)
         ax.legend(loc="lower right")
     axes[0][0].set_ylabel("mean episode reward")
+    fig.tight_layout()
+    return fig
+
+
+TOTAL_SUCCESS = "/total_success"
+"""Suffix of the ``Eval`` fields the held-out curves show (``<object>/total_success``)."""
+
+
+def held_out_curves(run_dir: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """``{object: (env steps, total success)}`` of the run's checkpoint evaluations; {} if it made none."""
+    table = read_metrics(run_dir).get("Eval", {})
+    steps = table.get("env_steps", np.array([])).astype(float)
+    return {key.removesuffix(TOTAL_SUCCESS): (steps, table[key].astype(float)) for key in table
+            if key.endswith(TOTAL_SUCCESS)}  # fmt: skip
+
+
+def held_out_figure(run_dirs: list[Path]):
+    """One panel per object (in the order the runs list them), a line per run that evaluated it."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    curves = {run_dir: held_out_curves(run_dir) for run_dir in run_dirs}
+    objects = list(dict.fromkeys(name for by_object in curves.values() for name in by_object))
+    fig, axes = plt.subplots(1, len(objects), figsize=(4.5 * len(objects), 3.5), squeeze=False, sharey=True)
+    for ax, name in zip(axes[0], objects, strict=True):
+        for run_dir, by_object in curves.items():
+            if name in by_object:
+                ax.plot(*by_object[name], marker="o", ms=3, label=str(run_dir))
+        ax.set_title(name)
+        ax.set_xlabel("env steps")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="lower right", fontsize=7)
+    axes[0][0].set_ylabel("total success, held-out, mean actions")
     fig.tight_layout()
     return fig
 
@@ -196,10 +234,12 @@ def _save(fig, out: Path) -> None:
 def write_figures(dirs: list[Path], out_dir: Path, approach_episodes: str = "successful") -> dict[str, list[str]]:
     """Write the figures that the dirs have data for into ``out_dir``; returns ``{file name: panel titles}``."""
     train_runs = [d for d in dirs if metrics_files(d)]
+    evaluated_runs = [d for d in train_runs if held_out_curves(d)]
     eval_files = sorted({f for d in dirs for f in [d / "eval.mcap", *d.rglob("eval.mcap")] if f.is_file()})
     if not train_runs and not eval_files:
         raise FileNotFoundError(f"no metrics*.mcap or eval.mcap in {', '.join(map(str, dirs))}")
-    outputs = {"reward_curves.png": train_runs, "distance_minimisation.png": eval_files,
+    outputs = {"reward_curves.png": train_runs, "held_out_curves.png": evaluated_runs,
+               "distance_minimisation.png": eval_files,
                "distance_minimisation.json": eval_files}
     existing = [name for name, inputs in outputs.items() if inputs and (out_dir / name).exists()]
     if existing:
@@ -210,6 +250,10 @@ def write_figures(dirs: list[Path], out_dir: Path, approach_episodes: str = "suc
         fig = reward_figure(train_runs)
         panels["reward_curves.png"] = [ax.get_title() for ax in fig.axes]
         _save(fig, out_dir / "reward_curves.png")
+    if evaluated_runs:
+        fig = held_out_figure(evaluated_runs)
+        panels["held_out_curves.png"] = [ax.get_title() for ax in fig.axes]
+        _save(fig, out_dir / "held_out_curves.png")
     if eval_files:
         fig, reductions = distance_figure(eval_files, approach_episodes)
         panels["distance_minimisation.png"] = [ax.get_title() for ax in fig.axes]

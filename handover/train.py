@@ -21,7 +21,7 @@ from pathlib import Path
 import hydra
 from hydra.core.hydra_config import HydraConfig
 from hydra.utils import to_absolute_path
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from handover.logging import install_sigterm_handler, next_metrics_file_name
 
@@ -64,6 +64,8 @@ def train(cfg: DictConfig) -> None:
     checkpoint = resolve_checkpoint(to_absolute_path(cfg.resume)) if cfg.resume is not None else None
     settle_sim(cfg)
     settle_rank(cfg, rank)
+    # built before the seeding, so that the run draws the same numbers with or without it
+    evaluator = held_out_evaluation(cfg) if rank.is_main else None
     seed_everything(cfg.seed)
 
     env = resolve_callable(cfg.env_factory)(cfg)
@@ -77,7 +79,7 @@ def train(cfg: DictConfig) -> None:
     with process_group(rank, device):
         runner = HandoverRunner(env, train_cfg, run_dir if rank.is_main else None, device, deadline=deadline,
                                 critic_warmup_iterations=cfg.critic_warmup_iterations,
-                                fixed_actor_normalizer=cfg.fixed_actor_normalizer)  # fmt: skip
+                                fixed_actor_normalizer=cfg.fixed_actor_normalizer, evaluator=evaluator)  # fmt: skip
         runner.add_git_repo_to_log(str(REPO_DIR))
         if isinstance(runner.alg, ExpertGuidedPPO):  # runner_config chose it for expert.coef != 0
             from handover.scripted import receiver_from_config, scripted_labels
@@ -97,6 +99,36 @@ def train(cfg: DictConfig) -> None:
         worlds = f"{rank.world_size} ranks x {env.num_envs}" if rank.is_distributed else str(env.num_envs)
         log.info("training %s worlds on %s, iterations %d..%d, run dir %s", worlds, device, done, last, run_dir)
         runner.learn(cfg.max_iterations - done)
+
+
+def held_out_evaluation(cfg: DictConfig):
+    """The evaluation of every checkpoint (``eval``, :class:`handover.evaluation.HeldOutEvaluation`), or None for
+    ``eval.episodes=0``: per object, an env of the run's config but for the evaluation's seed, its world count
+    and no curriculum (the whole giver box), so that it runs the episodes ``handover.evaluate seed=<eval.seed>
+    episodes=<eval.episodes>`` runs of a checkpoint with the same env groups.
+
+    Raises:
+        ValueError: a negative ``eval.episodes`` or a ``eval.max_worlds`` below 1.
+    """
+    from rsl_rl.utils import resolve_callable
+
+    from handover.evaluation import HeldOutEvaluation, Thresholds
+    from handover.task.multi_object import MultiObjectEnv
+
+    episodes, max_worlds = int(cfg.eval.episodes), int(cfg.eval.max_worlds)
+    if episodes < 0 or max_worlds < 1:
+        raise ValueError(f"eval.episodes={episodes} must be >= 0 (0: no evaluation), eval.max_worlds={max_worlds} >= 1")
+    if episodes == 0:
+        return None
+    values = OmegaConf.to_container(cfg, resolve=True)
+    del values["curriculum"]  # an env without one draws from the whole box, as handover.evaluate's does
+    values["seed"] = int(cfg.eval.seed)
+    values["num_envs"] = values["sim"]["num_envs"] = min(episodes, max_worlds)
+    env = resolve_callable(cfg.env_factory)(OmegaConf.create(values))
+    envs = env.envs if isinstance(env, MultiObjectEnv) else {cfg.object.name: env}
+    log.info("evaluation of every checkpoint: %d held-out episodes (seed %d) of %s in %d worlds each", episodes,
+             cfg.eval.seed, ", ".join(envs), env.num_envs // len(envs))  # fmt: skip
+    return HeldOutEvaluation(envs, episodes, Thresholds(**cfg.eval.thresholds), float(cfg.agent.algorithm.gamma))
 
 
 def main() -> None:

@@ -11,7 +11,9 @@
 #                                          imitation's on the four objects with and without moving_giver
 #   bash .gpu/go.sh ppo CKPT SECONDS ["A" "B"]  two PPO trainings from CKPT at 8192 worlds at once (overrides A
 #                                          and B, a later resume=... wins; default: adaptive and fixed rate),
-#                                          evaluated like imit with their task overrides (observation groups, grasp frame)
+#                                          evaluated like imit with their task overrides (observation groups, grasp
+#                                          frame); GO_FINAL_EVAL=0 skips that evaluation (say, for runs that evaluate
+#                                          their checkpoints themselves, eval.episodes=N, and go on in a next call)
 #   bash .gpu/go.sh eval NAME CKPT ["OVERRIDES"]  CKPT (a checkpoint or run dir) evaluated like imit, with
 #                                          the evaluation OVERRIDES (say obs_noise=sensor), into ev/NAME_*
 #   bash .gpu/go.sh pack                   $OUT/results.tar.xz (no checkpoints, no eval.mcap) and
@@ -127,6 +129,7 @@ ppo)
   python -m handover.train "${common[@]}" "${over_a[@]}" hydra.run.dir="$runs/ppo_a" > "$runs/ppo_a.log" 2>&1 &
   python -m handover.train "${common[@]}" "${over_b[@]}" hydra.run.dir="$runs/ppo_b" > "$runs/ppo_b.log" 2>&1 &
   wait; stamp "ppo done"
+  [ "${GO_FINAL_EVAL:-1}" = 0 ] && exit 0
   mapfile -t task_a < <(task_overrides "${over_a[@]}"); mapfile -t task_b < <(task_overrides "${over_b[@]}")
   evaluate_four ppo_a checkpoint="$runs/ppo_a" "${task_a[@]}"
   evaluate_four ppo_b checkpoint="$runs/ppo_b" "${task_b[@]}"

@@ -9,6 +9,7 @@ import logging
 import os
 import statistics
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +34,9 @@ from handover.runner.distributed import Rank, broadcast_flag
 
 log = logging.getLogger(__name__)
 
+EVAL_TAG = "Eval"
+"""Tag prefix (metrics channel) of the evaluations of the checkpoints (``evaluator``)."""
+
 SUCCESS_LOG_KEY = "/episode/success"
 """The env's ``extras["log"]`` key shown as "success" in the progress line (success rate of ended episodes)."""
 
@@ -47,7 +51,7 @@ def env_steps_at(train_cfg: dict, iteration: int) -> int:
 
 
 class TimeBudgetExhausted(Exception):
-    """Raised after logging the iteration that passed the wall-clock budget, to leave RSL-RL's loop."""
+    """Raised after logging (and saving) the iteration that passed the wall-clock budget, to leave RSL-RL's loop."""
 
 
 class ProgressLogger(Logger):
@@ -58,12 +62,15 @@ class ProgressLogger(Logger):
 
     Args:
         deadline: ``time.monotonic()`` after which the run stops at the end of an iteration, or None.
+        save_before_stop: Called on rank 0 when the budget stops the run, before RSL-RL's loop is left
+            (which finishes the metrics file): writes that iteration's checkpoint.
         **kwargs: :class:`rsl_rl.utils.logger.Logger`'s arguments.
     """
 
-    def __init__(self, *, deadline: float | None, **kwargs: Any) -> None:
+    def __init__(self, *, deadline: float | None, save_before_stop: Callable[[], None], **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.deadline = deadline
+        self.save_before_stop = save_before_stop
         self.is_distributed = kwargs["is_distributed"]  # Logger keeps only disable_logs
 
     def log(self, it: int, start_it: int, total_it: int, collect_time: float, learn_time: float, **kwargs: Any) -> None:
@@ -73,6 +80,8 @@ class ProgressLogger(Logger):
         if self.writer is not None:
             self._print_progress(it, start_it, total_it, collect_time + learn_time, success)
         if it < total_it - 1 and self._budget_used_up():
+            if self.writer is not None:
+                self.save_before_stop()
             raise TimeBudgetExhausted(f"time budget used up after iteration {it}")
 
     def _print_progress(
@@ -131,6 +140,9 @@ class HandoverRunner(OnPolicyRunner):
             with for the whole run (a warm start's: the states the imitation was fitted on).
         restore_env_state: Whether :meth:`load` gives the env the checkpoint's env state (the curriculum
             level): for resuming training, not for acting with the policy.
+        evaluator: Called with the actor's mean (observations -> actions) before each checkpoint is written; its
+            ``{name: value}`` go into the checkpoint's ``infos["eval"]`` and the metrics (channel ``Eval``),
+            and are printed (:class:`handover.evaluation.HeldOutEvaluation`). None: no evaluation.
     """
 
     def __init__(
@@ -144,6 +156,7 @@ class HandoverRunner(OnPolicyRunner):
         critic_warmup_iterations: int = 0,
         fixed_actor_normalizer: bool = False,
         restore_env_state: bool = True,
+        evaluator: Callable[[Callable], dict[str, float]] | None = None,
     ) -> None:
         if critic_warmup_iterations < 0:
             raise ValueError(f"critic_warmup_iterations={critic_warmup_iterations} must be >= 0")
@@ -154,10 +167,12 @@ class HandoverRunner(OnPolicyRunner):
         self.critic_warmup_iterations = critic_warmup_iterations
         self.fixed_actor_normalizer = fixed_actor_normalizer
         self.restore_env_state = restore_env_state
+        self.evaluator = evaluator
         self.iteration_callbacks.append(self._end_critic_warmup)
         self._schedule_after_warmup = self.alg.schedule
         self.logger = ProgressLogger(
             deadline=deadline,
+            save_before_stop=lambda: self.save(str(Path(log_dir) / checkpoint_name(self.current_learning_iteration))),
             log_dir=log_dir,
             cfg=self.cfg,
             env_cfg=env.cfg,
@@ -191,15 +206,13 @@ class HandoverRunner(OnPolicyRunner):
             }
 
     def learn(self, num_learning_iterations: int, init_at_random_ep_len: bool = False) -> None:
-        """Run RSL-RL's loop; when the time budget runs out, save the last iteration and return."""
+        """Run RSL-RL's loop; when the time budget runs out, return after the last iteration (saved)."""
         start = 0 if self.current_learning_iteration is None else self.current_learning_iteration + 1
         self._hold_actor(start < self.critic_warmup_iterations)
         try:
             super().learn(num_learning_iterations, init_at_random_ep_len)
         except TimeBudgetExhausted as stop:
             log.info("%s: stopping", stop)
-            if self.logger.writer is not None:  # rank 0 only, as RSL-RL's own saves
-                self.save(str(Path(self.logger.log_dir) / checkpoint_name(self.current_learning_iteration)))
 
     def _hold_actor(self, held: bool) -> None:
         """Freeze or free the actor: its parameters (mean and std) and its observation normaliser, whose
@@ -223,8 +236,8 @@ class HandoverRunner(OnPolicyRunner):
 
     def save(self, path: str, infos: dict | None = None) -> None:
         """Write the checkpoint with the RNG states in ``infos["rng"]``, the env steps collected in
-        ``infos["env_steps"]`` and the env's ``state_dict()`` (if it has one) in ``infos["env"]``;
-        refuse an existing file.
+        ``infos["env_steps"]``, the env's ``state_dict()`` (if it has one) in ``infos["env"]`` and the
+        ``evaluator``'s results in ``infos["eval"]``; refuse an existing file.
 
         RSL-RL saves the last iteration a second time when it is also a periodic one; that repeat
         is skipped.
@@ -242,9 +255,25 @@ class HandoverRunner(OnPolicyRunner):
         }
         if hasattr(self.env, "state_dict"):  # env state a resume needs (the curriculum level)
             data["infos"]["env"] = self.env.state_dict()
+        if self.evaluator is not None:
+            data["infos"]["eval"] = self._evaluate(iteration)
         write_checkpoint(data, path)
         self._saved[key] = self.current_learning_iteration
         self.logger.save_model(path, self.current_learning_iteration)  # type: ignore[arg-type]
+
+    def _evaluate(self, iteration: int | None) -> dict[str, float]:
+        """The evaluator's results for the actor as it is now, logged with ``iteration``'s metrics (RSL-RL saves
+        after logging an iteration, whose scalars the writer still holds)."""
+        started = time.monotonic()
+        policy = self.get_inference_policy(self.device)  # eval mode: the normaliser holds still
+        results = self.evaluator(lambda obs: policy(obs.to(self.device)))
+        self.alg.train_mode()
+        if self.logger.writer is not None and iteration is not None:
+            for name, value in results.items():
+                self.logger.writer.add_scalar(f"{EVAL_TAG}/{name}", value, iteration)
+        shown = ", ".join(f"{name} {value:.3f}" for name, value in results.items())
+        log.info("evaluation at iteration %s (%.0f s): %s", iteration, time.monotonic() - started, shown)
+        return results
 
     def load(
         self, path: str, load_cfg: dict | None = None, strict: bool = True, map_location: str | None = None

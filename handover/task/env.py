@@ -396,6 +396,17 @@ class HandoverEnv(VecEnv):
         self._on_warp_stream(work)
         return self.get_observations()
 
+    def restart(self) -> TensorDict:
+        """:meth:`reset` into the episodes the first ``reset()`` of a fresh env of the same config starts.
+
+        Each world's episode count (which seeds its reset draws and observation noise) goes back to the one
+        the constructor's reset leaves, so the same seed gives the same episodes however often an env is
+        restarted: repeated held-out evaluations (:func:`handover.evaluation.run_episodes`) compare policies on
+        the same episodes.
+        """
+        self._on_warp_stream(lambda: self._episode.count.fill_(1))  # the constructor's reset() drew count 0
+        return self.reset()
+
     def _read_log(self) -> dict[str, float]:
         """Host read (one sync): raise on non-finite actions, else the mean statistics since the last read."""
         bad = torch.nonzero(self._t["bad_actions"]).flatten().tolist()

@@ -15,6 +15,8 @@ from handover.report import (
     band,
     distance_figure,
     episode_distances,
+    held_out_curves,
+    held_out_figure,
     reward_curve,
     reward_figure,
     reward_type,
@@ -23,13 +25,18 @@ from handover.report import (
 REPO_DIR = Path(__file__).resolve().parents[2]
 
 
-def write_run(run_dir: Path, distance: str, seed: int, iterations: int = 20) -> None:
+def write_run(run_dir: Path, distance: str, seed: int, iterations: int = 20, evaluated=()) -> None:
+    """Metrics of a run; ``evaluated`` objects get an ``Eval`` row every 5 iterations (its checkpoints'), total
+    success ``it / 100`` (an indetermination fraction beside it, which the curves leave out)."""
     config = f"seed: {seed}\nreward:\n  distance: {distance}\n"
     with McapMetricsWriter(run_dir, env_steps_per_iteration=64, run_config=config) as writer:
         for it in range(iterations):
             scalars = {"Loss/surrogate": 0.1}
             if it >= 2:  # no finished episode in the first iterations: no Training channel row
                 scalars["Training/mean_reward"] = it + seed + (5.0 if distance == "euler" else 0.0)
+            if it % 5 == 0:
+                for name in evaluated:
+                    scalars |= {f"Eval/{name}/total_success": it / 100, f"Eval/{name}/indetermination": 0.01}
             writer.log_iteration(it, scalars)
 
 
@@ -56,6 +63,20 @@ def test_one_panel_per_reward_type(runs):
     fig = reward_figure(runs)
     assert [ax.get_title() for ax in fig.axes] == ["DQ", "EULER"]
     assert len(fig.axes[0].collections) == 1  # the band
+
+
+def test_held_out_curves_per_object(tmp_path):
+    both, prism_only, none = tmp_path / "both", tmp_path / "prism_only", tmp_path / "none"
+    write_run(both, "dq", 0, evaluated=("prism", "cylinder"))
+    write_run(prism_only, "dq", 1, evaluated=("prism",))
+    write_run(none, "dq", 2)
+    steps, total = held_out_curves(both)["cylinder"]
+    np.testing.assert_array_equal(steps, (np.array([0, 5, 10, 15]) + 1) * 64)
+    np.testing.assert_allclose(total, [0.0, 0.05, 0.10, 0.15])
+    assert list(held_out_curves(both)) == ["prism", "cylinder"] and held_out_curves(none) == {}
+    fig = held_out_figure([prism_only, both])
+    assert [ax.get_title() for ax in fig.axes] == ["prism", "cylinder"]
+    assert [len(ax.lines) for ax in fig.axes] == [2, 1]
 
 
 def png_size(path: Path) -> tuple[int, int]:
@@ -130,16 +151,21 @@ def test_agents_that_hand_nothing_over(evals, caplog):
         distance_figure(files[-1:])
 
 
-def test_cli_writes_both_figures_and_never_overwrites(runs, evals, tmp_path):
+def test_cli_writes_the_figures_and_never_overwrites(runs, evals, tmp_path):
     out = tmp_path / "figs"
-    command = [sys.executable, "-m", "handover.report", *map(str, runs), str(evals), "--out-dir", str(out)]
+    write_run(evaluated := tmp_path / "evaluated", "dq", 2, evaluated=("prism",))
+    command = [sys.executable, "-m", "handover.report", *map(str, runs), str(evaluated), str(evals),
+               "--out-dir", str(out)]  # fmt: skip
     result = subprocess.run(command, cwd=REPO_DIR, capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr[-2000:]
     assert "reward_curves.png: panels DQ, EULER" in result.stdout
     assert "distance_minimisation.png: panels DQ: global" in result.stdout
+    assert "held_out_curves.png: panels prism\n" in result.stdout  # the evaluated run alone
     assert png_size(out / "reward_curves.png") == (2 * 4.5 * 120, 3.5 * 120)
+    assert png_size(out / "held_out_curves.png") == (4.5 * 120, 3.5 * 120)
     assert png_size(out / "distance_minimisation.png") == (13.5 * 120, 2 * 3.2 * 120)
     summary = json.loads((out / "distance_minimisation.json").read_text())
     assert summary["relative_reduction"]["dq"]["rotation"] == pytest.approx(0.5)
     again = subprocess.run(command, cwd=REPO_DIR, capture_output=True, text=True, timeout=120)
-    assert again.returncode != 0 and "already holds reward_curves.png, distance_minimisation.png" in again.stderr
+    assert again.returncode != 0
+    assert "already holds reward_curves.png, held_out_curves.png, distance_minimisation.png" in again.stderr
