@@ -1,0 +1,8 @@
+- sim=cpu
+- num_envs=32
+- objects=[prism,short_prism,cylinder,short_cylinder]
+- scripted.grasp_shift=0.02
+- +scripted.by_object.cylinder.settled_flexion=1.20
+- +scripted.by_object.short_cylinder.settled_flexion=1.20
+- task.critic_obs=true
+- agent.obs_groups.critic=[policy,critic]
