@@ -366,8 +366,8 @@ EVAL_OUTCOMES = ("success", "indetermination", "total_success")
 
 class HeldOutEvaluation:
     """A policy's mean actions on the same held-out episodes of each env, every time it is called: the evaluation
-    of checkpoints while training (``handover.train`` ``eval``), the one ``handover.evaluate`` makes of a saved
-    checkpoint with the same config, seed, episodes and world count.
+    of checkpoints while training (``handover.train`` ``eval``), on the episodes ``handover.evaluate`` runs of a
+    saved checkpoint with the same env config, seed, episode and world count.
 
     Args:
         envs: ``{object name: HandoverEnv}``, each of the episodes' seed and world count.

@@ -1,0 +1,6 @@
+- episodes=1024
+- checkpoint=/tmp/runs/ppo_b
+- task.grasp_end_inset=0.05
+- task.critic_obs=true
+- agent.obs_groups.critic=[policy,critic]
+- object=cylinder
