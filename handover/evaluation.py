@@ -377,8 +377,6 @@ class HeldOutEvaluation:
     """
 
     def __init__(self, envs: dict, episodes: int, thresholds: Thresholds, gamma: float) -> None:
-        if episodes < 1:
-            raise ValueError(f"episodes={episodes} must be >= 1")
         self.envs, self.episodes, self.thresholds, self.gamma = envs, episodes, thresholds, gamma
 
     def __call__(self, policy: Callable) -> dict[str, float]:

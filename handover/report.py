@@ -116,14 +116,14 @@ def held_out_curves(run_dir: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
             if key.endswith(TOTAL_SUCCESS)}  # fmt: skip
 
 
-def held_out_figure(run_dirs: list[Path]):
-    """One panel per object (in the order the runs list them), a line per run that evaluated it."""
+def held_out_figure(curves: dict[Path, dict[str, tuple[np.ndarray, np.ndarray]]]):
+    """One panel per object (in the order the runs list them), a line per run that evaluated it; ``curves`` maps
+    each run dir to its :func:`held_out_curves`."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    curves = {run_dir: held_out_curves(run_dir) for run_dir in run_dirs}
     objects = list(dict.fromkeys(name for by_object in curves.values() for name in by_object))
     fig, axes = plt.subplots(1, len(objects), figsize=(4.5 * len(objects), 3.5), squeeze=False, sharey=True)
     for ax, name in zip(axes[0], objects, strict=True):
@@ -234,11 +234,11 @@ def _save(fig, out: Path) -> None:
 def write_figures(dirs: list[Path], out_dir: Path, approach_episodes: str = "successful") -> dict[str, list[str]]:
     """Write the figures that the dirs have data for into ``out_dir``; returns ``{file name: panel titles}``."""
     train_runs = [d for d in dirs if metrics_files(d)]
-    evaluated_runs = [d for d in train_runs if held_out_curves(d)]
+    held_out = {d: curves for d in train_runs if (curves := held_out_curves(d))}
     eval_files = sorted({f for d in dirs for f in [d / "eval.mcap", *d.rglob("eval.mcap")] if f.is_file()})
     if not train_runs and not eval_files:
         raise FileNotFoundError(f"no metrics*.mcap or eval.mcap in {', '.join(map(str, dirs))}")
-    outputs = {"reward_curves.png": train_runs, "held_out_curves.png": evaluated_runs,
+    outputs = {"reward_curves.png": train_runs, "held_out_curves.png": held_out,
                "distance_minimisation.png": eval_files,
                "distance_minimisation.json": eval_files}
     existing = [name for name, inputs in outputs.items() if inputs and (out_dir / name).exists()]
@@ -250,8 +250,8 @@ def write_figures(dirs: list[Path], out_dir: Path, approach_episodes: str = "suc
         fig = reward_figure(train_runs)
         panels["reward_curves.png"] = [ax.get_title() for ax in fig.axes]
         _save(fig, out_dir / "reward_curves.png")
-    if evaluated_runs:
-        fig = held_out_figure(evaluated_runs)
+    if held_out:
+        fig = held_out_figure(held_out)
         panels["held_out_curves.png"] = [ax.get_title() for ax in fig.axes]
         _save(fig, out_dir / "held_out_curves.png")
     if eval_files:

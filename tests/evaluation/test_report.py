@@ -74,7 +74,7 @@ def test_held_out_curves_per_object(tmp_path):
     np.testing.assert_array_equal(steps, (np.array([0, 5, 10, 15]) + 1) * 64)
     np.testing.assert_allclose(total, [0.0, 0.05, 0.10, 0.15])
     assert list(held_out_curves(both)) == ["prism", "cylinder"] and held_out_curves(none) == {}
-    fig = held_out_figure([prism_only, both])
+    fig = held_out_figure({run: held_out_curves(run) for run in (prism_only, both)})
     assert [ax.get_title() for ax in fig.axes] == ["prism", "cylinder"]
     assert [len(ax.lines) for ax in fig.axes] == [2, 1]
 
