@@ -60,6 +60,16 @@ def _reward_of(config: dict) -> str:
     return str(config.get("reward", {}).get("distance", "unknown"))
 
 
+def _pyplot():
+    """``matplotlib.pyplot`` on the file-only Agg backend (no display needed), imported on first use."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
 def reward_curve(run_dir: Path) -> tuple[np.ndarray, np.ndarray]:
     """(env steps, mean reward) of the iterations that had finished episodes."""
     table = read_metrics(run_dir).get("Training")
@@ -81,11 +91,7 @@ def band(curves: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.nd
 
 def reward_figure(run_dirs: list[Path]):
     """The matplotlib figure: one panel per reward type, sorted by name."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     groups: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
     for run_dir in run_dirs:
         groups.setdefault(reward_type(run_dir), []).append(reward_curve(run_dir))
@@ -119,11 +125,7 @@ def held_out_curves(run_dir: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
 def held_out_figure(curves: dict[Path, dict[str, tuple[np.ndarray, np.ndarray]]]):
     """One panel per object (in the order the runs list them), a line per run that evaluated it; ``curves`` maps
     each run dir to its :func:`held_out_curves`."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     objects = list(dict.fromkeys(name for by_object in curves.values() for name in by_object))
     fig, axes = plt.subplots(1, len(objects), figsize=(4.5 * len(objects), 3.5), squeeze=False, sharey=True)
     for ax, name in zip(axes[0], objects, strict=True):
@@ -185,11 +187,7 @@ def _normalised(series: list[np.ndarray]) -> np.ndarray:
 def distance_figure(eval_files: list[Path], episodes: str = "successful"):
     """Fig. 7: one row per reward type (sorted) with ``episodes`` to show, panels global / translation /
     rotation; and the reductions per reward type (``{"episodes": 0}`` for one left out)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     groups: dict[str, list[np.ndarray]] = {}
     for path in eval_files:
         groups.setdefault(_reward_of(run_config(path)), []).extend(approach_series(path, episodes))
