@@ -12,6 +12,7 @@ solver:
   ls_iterations: 10
   njmax: 450      # 300 overflowed in training and 450 still does, at the same rate; it costs 1.6 % (docs/benchmarks.md)
   nconmax: 120
+  multiccd: false  # up to 4 contact points per cylinder-box or cylinder-capsule pair instead of 1 (box-box: always)
   print_iteration_limits: false  # MuJoCo-Warp's per-world "iterations limit reached" lines; counted either way
 # PD drives [N·m/rad, N·m·s/rad, N·m]: the code's PhysX stiffness and effort; damping retuned for
 # MuJoCo-Warp (docs/deviations.md). The receiver's targets are measured angles + increments, so a joint

@@ -35,6 +35,10 @@ class SolverConfig:
     """Constraint rows per world; must fit the busiest world or constraints are dropped."""
     nconmax: int = 120
     """Contact points per world; an overflow is counted per world in ``HandoverScene.overflow_count``."""
+    multiccd: bool = False
+    """MuJoCo's multi-point convex collision: up to 4 contact points per geom pair of faces or edges
+    (cylinder-box, cylinder-capsule, box-mesh, ...) instead of 1. Box-box pairs get several either way,
+    so without it a cylinder rests on each finger link at one point, a box on a face."""
     print_iteration_limits: bool = False
     """Let MuJoCo-Warp print its "iterations limit reached" notices, one line per world and physics step that
     stops at ``iterations`` or ``ls_iterations`` (about 6,000 a minute in a grasping training run). The

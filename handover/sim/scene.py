@@ -95,6 +95,7 @@ class HandoverScene:
             ls_iterations=s.ls_iterations,
             njmax=s.njmax,
             nconmax=s.nconmax,
+            enable_multiccd=s.multiccd,
         )
         if not s.print_iteration_limits:
             # Counted per episode from the OVERFLOW observable either way (/episode/iteration_limit_steps);
