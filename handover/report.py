@@ -8,6 +8,8 @@
 - ``held_out_curves.png``, from every given training run that evaluated its checkpoints (``handover.train
   eval.episodes=N``, channel ``Eval`` of its metrics): one panel per object, the total success of the actor's
   mean on the held-out episodes against env steps, a line per run (beyond the paper).
+- ``held_out.md``, from the same runs: per run, every evaluated checkpoint's total success and indetermination
+  per object and the mean over the objects, and the checkpoint with the highest mean.
 - ``distance_minimisation.png`` (Fig. 7) and ``distance_minimisation.json``, from every ``eval.mcap``
   in or below the given dirs (``handover.evaluate`` and ``handover.tables`` outputs): per reward type a
   row of three panels, global, translational and rotational d(hand frame, grasp frame) in that reward's
@@ -112,6 +114,7 @@ def reward_figure(run_dirs: list[Path]):
 
 TOTAL_SUCCESS = "/total_success"
 """Suffix of the ``Eval`` fields the held-out curves show (``<object>/total_success``)."""
+INDETERMINATION = "/indetermination"
 
 
 def held_out_curves(run_dir: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -120,6 +123,37 @@ def held_out_curves(run_dir: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     steps = table.get("env_steps", np.array([])).astype(float)
     return {key.removesuffix(TOTAL_SUCCESS): (steps, table[key].astype(float)) for key in table
             if key.endswith(TOTAL_SUCCESS)}  # fmt: skip
+
+
+def held_out_table(run_dirs: list[Path]) -> str:
+    """``held_out.md``: a section per run (:func:`held_out_section`)."""
+    lines = ["# Held-out evaluation of the checkpoints", "",
+             "Total success (success + indetermination) of the actor's mean on the run's held-out episodes, in %,",
+             "indeterminations in brackets (`handover.train eval.episodes=N`); mean: over the objects.", ""]
+    return "\n".join([*lines, *(line for run_dir in run_dirs for line in held_out_section(run_dir))])
+
+
+def held_out_section(run_dir: Path) -> list[str]:
+    """The markdown lines of one run: a row per evaluated checkpoint (iteration, env steps, total success
+    [indetermination] per object in %, their mean), then the checkpoint whose mean is highest."""
+    table = read_metrics(run_dir)["Eval"]
+    objects = list(held_out_curves(run_dir))
+    total, indetermination = (100 * np.stack([table[name + suffix] for name in objects], axis=1).astype(float)
+                              for suffix in (TOTAL_SUCCESS, INDETERMINATION))  # fmt: skip
+    mean = total.mean(axis=1)
+    evaluation = run_config(metrics_files(run_dir)[-1]).get("eval", {})
+    lines = [f"## {run_dir}", "",
+             f"{evaluation.get('episodes', '?')} episodes per object, seed {evaluation.get('seed', '?')}.", "",
+             f"| iteration | env steps | {' | '.join(objects)} | mean |",
+             f"|---:|---:|{'---:|' * len(objects)}---:|"]  # fmt: skip
+    for row, iteration in enumerate(table["iteration"]):
+        cells = [f"{t:.1f} [{i:.1f}]" for t, i in zip(total[row], indetermination[row], strict=True)]
+        lines.append(f"| {iteration} | {table['env_steps'][row]:,} | {' | '.join(cells)} | {mean[row]:.1f} |")
+    best = int(np.nanargmax(mean))
+    iteration = table["iteration"][best]
+    return [*lines, "", f"Highest mean: iteration {iteration} (`model_{iteration}.pt`), {mean[best]:.1f} %. Chosen on "
+            "these same episodes, that figure is biased upwards: for a number to report, evaluate the checkpoint "
+            "on other episodes (`handover.evaluate seed=...`, another seed than these).", ""]
 
 
 def held_out_figure(curves: dict[Path, dict[str, tuple[np.ndarray, np.ndarray]]]):
@@ -230,13 +264,14 @@ def _save(fig, out: Path) -> None:
 
 
 def write_figures(dirs: list[Path], out_dir: Path, approach_episodes: str = "successful") -> dict[str, list[str]]:
-    """Write the figures that the dirs have data for into ``out_dir``; returns ``{file name: panel titles}``."""
+    """Write the figures that the dirs have data for into ``out_dir``; returns ``{file name: panel titles}``
+    (``held_out.md``: its sections' runs)."""
     train_runs = [d for d in dirs if metrics_files(d)]
     held_out = {d: curves for d in train_runs if (curves := held_out_curves(d))}
     eval_files = sorted({f for d in dirs for f in [d / "eval.mcap", *d.rglob("eval.mcap")] if f.is_file()})
     if not train_runs and not eval_files:
         raise FileNotFoundError(f"no metrics*.mcap or eval.mcap in {', '.join(map(str, dirs))}")
-    outputs = {"reward_curves.png": train_runs, "held_out_curves.png": held_out,
+    outputs = {"reward_curves.png": train_runs, "held_out_curves.png": held_out, "held_out.md": held_out,
                "distance_minimisation.png": eval_files,
                "distance_minimisation.json": eval_files}
     existing = [name for name, inputs in outputs.items() if inputs and (out_dir / name).exists()]
@@ -252,6 +287,8 @@ def write_figures(dirs: list[Path], out_dir: Path, approach_episodes: str = "suc
         fig = held_out_figure(held_out)
         panels["held_out_curves.png"] = [ax.get_title() for ax in fig.axes]
         _save(fig, out_dir / "held_out_curves.png")
+        write_new(out_dir / "held_out.md", held_out_table(list(held_out)))
+        panels["held_out.md"] = list(map(str, held_out))
     if eval_files:
         fig, reductions = distance_figure(eval_files, approach_episodes)
         panels["distance_minimisation.png"] = [ax.get_title() for ax in fig.axes]
@@ -270,7 +307,7 @@ def main(argv: list[str] | None = None) -> None:
                         help="Fig. 7's episodes: the §9 successes (the paper's) or every grasped one")  # fmt: skip
     args = parser.parse_args(argv)
     for name, titles in write_figures(args.dirs, args.out_dir, args.approach_episodes).items():
-        print(f"wrote {args.out_dir / name}: panels {', '.join(titles)}")
+        print(f"wrote {args.out_dir / name}: {'runs' if name.endswith('.md') else 'panels'} {', '.join(titles)}")
 
 
 if __name__ == "__main__":

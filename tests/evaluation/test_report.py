@@ -17,6 +17,7 @@ from handover.report import (
     episode_distances,
     held_out_curves,
     held_out_figure,
+    held_out_table,
     reward_curve,
     reward_figure,
     reward_type,
@@ -151,6 +152,28 @@ def test_agents_that_hand_nothing_over(evals, caplog):
         distance_figure(files[-1:])
 
 
+def test_held_out_table_rows_mean_and_best(tmp_path):
+    """A row per evaluated checkpoint with each object's total success and indetermination in %, their mean, and
+    the checkpoint of the highest mean: here iteration 5 of 0, 5, 10, not the last one."""
+    run = tmp_path / "run"
+    config = "seed: 0\nreward:\n  distance: dq\neval:\n  episodes: 256\n  seed: 1000\n"
+    totals = {0: (0.5, 0.7), 5: (0.9, 0.8), 10: (0.6, 0.9)}  # prism, cylinder
+    with McapMetricsWriter(run, env_steps_per_iteration=100_000, run_config=config) as writer:
+        for it in range(11):
+            scalars = {"Loss/surrogate": 0.1}
+            if it in totals:
+                for name, total in zip(("prism", "cylinder"), totals[it], strict=True):
+                    scalars |= {f"Eval/{name}/total_success": total, f"Eval/{name}/indetermination": it / 1000}
+            writer.log_iteration(it, scalars)
+    text = held_out_table([run])
+    assert f"## {run}\n\n256 episodes per object, seed 1000." in text
+    assert "| iteration | env steps | prism | cylinder | mean |" in text
+    assert "| 0 | 100,000 | 50.0 [0.0] | 70.0 [0.0] | 60.0 |" in text
+    assert "| 5 | 600,000 | 90.0 [0.5] | 80.0 [0.5] | 85.0 |" in text
+    assert "| 10 | 1,100,000 | 60.0 [1.0] | 90.0 [1.0] | 75.0 |" in text
+    assert "Highest mean: iteration 5 (`model_5.pt`), 85.0 %." in text
+
+
 def test_cli_writes_the_figures_and_never_overwrites(runs, evals, tmp_path):
     out = tmp_path / "figs"
     write_run(evaluated := tmp_path / "evaluated", "dq", 2, evaluated=("prism",))
@@ -161,6 +184,8 @@ def test_cli_writes_the_figures_and_never_overwrites(runs, evals, tmp_path):
     assert "reward_curves.png: panels DQ, EULER" in result.stdout
     assert "distance_minimisation.png: panels DQ: global" in result.stdout
     assert "held_out_curves.png: panels prism\n" in result.stdout  # the evaluated run alone
+    assert f"held_out.md: runs {evaluated}\n" in result.stdout
+    assert "| 15 | 1,024 | 15.0 [1.0] | 15.0 |" in (out / "held_out.md").read_text()
     assert png_size(out / "reward_curves.png") == (2 * 4.5 * 120, 3.5 * 120)
     assert png_size(out / "held_out_curves.png") == (4.5 * 120, 3.5 * 120)
     assert png_size(out / "distance_minimisation.png") == (13.5 * 120, 2 * 3.2 * 120)
@@ -168,4 +193,5 @@ def test_cli_writes_the_figures_and_never_overwrites(runs, evals, tmp_path):
     assert summary["relative_reduction"]["dq"]["rotation"] == pytest.approx(0.5)
     again = subprocess.run(command, cwd=REPO_DIR, capture_output=True, text=True, timeout=120)
     assert again.returncode != 0
-    assert "already holds reward_curves.png, held_out_curves.png, distance_minimisation.png" in again.stderr
+    written = "reward_curves.png, held_out_curves.png, held_out.md, distance_minimisation.png"
+    assert f"already holds {written}" in again.stderr
