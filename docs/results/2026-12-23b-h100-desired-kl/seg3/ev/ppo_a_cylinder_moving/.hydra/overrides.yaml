@@ -1,0 +1,5 @@
+- episodes=1024
+- checkpoint=/tmp/runs/ppo_a
+- task.grasp_end_inset=0.05
+- object=cylinder
+- perturbation=moving_giver

@@ -1,0 +1,4 @@
+- episodes=1024
+- checkpoint=/tmp/runs/ppo_b
+- task.grasp_end_inset=0.05
+- object=cylinder
