@@ -179,6 +179,35 @@ def test_robot_frictions_reach_the_solver_geoms():
         _configs(giver_friction=-0.5)
 
 
+def _object_contact_points(scene) -> int:
+    """Contact points of the object's shapes after one step from the home pose (the giver holding it)."""
+    _reset_all(scene)
+    scene.step()
+    n = int(scene.contacts.rigid_contact_count.numpy()[0])
+    pairs = np.stack([scene.contacts.rigid_contact_shape0.numpy()[:n], scene.contacts.rigid_contact_shape1.numpy()[:n]])
+    object_shapes = np.flatnonzero(scene.model.shape_body.numpy() % scene.bodies_per_world == scene.object_body)
+    return int(np.isin(pairs, object_shapes).any(axis=0).sum())
+
+
+def test_multiccd_gives_the_held_cylinder_more_contact_points():
+    """A cylinder in the giver's box-shaped finger links touches each at one point; ``sim.solver.multiccd``
+    gives such face pairs several, and clears MuJoCo's flag that disables them."""
+    import mujoco
+
+    from handover.sim.scene import HandoverScene
+
+    points = {}
+    for multiccd in (False, True):
+        sim, scene_cfg, obj = _configs("cylinder")
+        sim.solver = replace(sim.solver, multiccd=multiccd)
+        scene = HandoverScene(sim, scene_cfg, obj)
+        disabled = scene.solver.mjw_model.opt.disableflags & int(mujoco.mjtDisableBit.mjDSBL_MULTICCD)
+        assert bool(disabled) != multiccd
+        points[multiccd] = _object_contact_points(scene)
+    assert points[False] >= WORLDS  # every world holds its cylinder
+    assert points[True] > points[False], points
+
+
 def test_graph_replay_matches_eager_stepping():
     from handover.sim.scene import HandoverScene
 

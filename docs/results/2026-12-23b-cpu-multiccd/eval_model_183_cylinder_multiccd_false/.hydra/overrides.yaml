@@ -1,0 +1,6 @@
+- sim=cpu
+- episodes=192
+- checkpoint=docs/results/2026-12-23-h100-eval-while-training/seg3/ppo_a/model_183.pt
+- object=cylinder
+- task.grasp_end_inset=0.05
+- sim.solver.multiccd=false
