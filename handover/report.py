@@ -117,12 +117,16 @@ TOTAL_SUCCESS = "/total_success"
 INDETERMINATION = "/indetermination"
 
 
+def evaluated_objects(table: dict[str, np.ndarray]) -> list[str]:
+    """The objects of an ``Eval`` table, in its order."""
+    return [key.removesuffix(TOTAL_SUCCESS) for key in table if key.endswith(TOTAL_SUCCESS)]
+
+
 def held_out_curves(run_dir: Path) -> dict[str, tuple[np.ndarray, np.ndarray]]:
     """``{object: (env steps, total success)}`` of the run's checkpoint evaluations; {} if it made none."""
     table = read_metrics(run_dir).get("Eval", {})
     steps = table.get("env_steps", np.array([])).astype(float)
-    return {key.removesuffix(TOTAL_SUCCESS): (steps, table[key].astype(float)) for key in table
-            if key.endswith(TOTAL_SUCCESS)}  # fmt: skip
+    return {name: (steps, table[name + TOTAL_SUCCESS].astype(float)) for name in evaluated_objects(table)}
 
 
 def held_out_table(run_dirs: list[Path]) -> str:
@@ -137,7 +141,7 @@ def held_out_section(run_dir: Path) -> list[str]:
     """The markdown lines of one run: a row per evaluated checkpoint (iteration, env steps, total success
     [indetermination] per object in %, their mean), then the checkpoint whose mean is highest."""
     table = read_metrics(run_dir)["Eval"]
-    objects = list(held_out_curves(run_dir))
+    objects = evaluated_objects(table)
     total, indetermination = (100 * np.stack([table[name + suffix] for name in objects], axis=1).astype(float)
                               for suffix in (TOTAL_SUCCESS, INDETERMINATION))  # fmt: skip
     mean = total.mean(axis=1)

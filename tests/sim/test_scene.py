@@ -185,7 +185,8 @@ def _object_contact_points(scene) -> int:
     scene.step()
     n = int(scene.contacts.rigid_contact_count.numpy()[0])
     pairs = np.stack([scene.contacts.rigid_contact_shape0.numpy()[:n], scene.contacts.rigid_contact_shape1.numpy()[:n]])
-    object_shapes = np.flatnonzero(scene.model.shape_body.numpy() % scene.bodies_per_world == scene.object_body)
+    body = scene.model.shape_body.numpy()  # -1: the ground
+    object_shapes = np.flatnonzero((body >= 0) & (body % scene.bodies_per_world == scene.object_body))
     return int(np.isin(pairs, object_shapes).any(axis=0).sum())
 
 
