@@ -59,6 +59,8 @@ def train(cfg: DictConfig) -> None:
     )
     from handover.runner.expert_ppo import ExpertGuidedPPO
 
+    if not isinstance(cfg.git_diff, bool):
+        raise ValueError(f"git_diff={cfg.git_diff!r}: must be true or false")
     rank = Rank.from_env()
     run_dir = Path(HydraConfig.get().runtime.output_dir)
     checkpoint = resolve_checkpoint(to_absolute_path(cfg.resume)) if cfg.resume is not None else None
@@ -80,7 +82,8 @@ def train(cfg: DictConfig) -> None:
         runner = HandoverRunner(env, train_cfg, run_dir if rank.is_main else None, device, deadline=deadline,
                                 critic_warmup_iterations=cfg.critic_warmup_iterations,
                                 fixed_actor_normalizer=cfg.fixed_actor_normalizer, evaluator=evaluator)  # fmt: skip
-        runner.add_git_repo_to_log(str(REPO_DIR))
+        if cfg.git_diff:  # RSL-RL's code state: the checkout's uncommitted changes, in git/ and metrics.mcap
+            runner.add_git_repo_to_log(str(REPO_DIR))
         if isinstance(runner.alg, ExpertGuidedPPO):  # runner_config chose it for expert.coef != 0
             from handover.scripted import receiver_from_config, scripted_labels
 

@@ -44,9 +44,11 @@ stamp() { echo "[$(( $(date +%s) - t0 )) s] $*" | tee -a "$OUT/timeline.txt"; }
 paper_runs=(dq_s0 dq_s1 dq_s2 euler_s0 euler_s1 euler_s2 matrix_s0 matrix_s1 matrix_s2)
 read -r -a extra <<< "${GO_EXTRA:-}"  # overrides for every paper/resume/one/tables call (a CPU dry run: sim=cpu ...)
 
+# The machine's copy of the tree reports the checkout's HEAD at the session's start, not the code it holds: the
+# runs store no git diff against it (git_diff=false; 22 MB per run, most of `pack`'s time).
 train() {  # train RUN OVERRIDES...: handover.train on the prism into $runs/RUN (its log appended to: a resume goes on)
   local run=$1; shift
-  python -m handover.train object=prism save_interval=25 "$@" "${extra[@]}" hydra.run.dir="$runs/$run" \
+  python -m handover.train object=prism save_interval=25 git_diff=false "$@" "${extra[@]}" hydra.run.dir="$runs/$run" \
     >> "$runs/$run.log" 2>&1
 }
 evaluate() {  # evaluate NAME OVERRIDES...: 1024 held-out episodes
@@ -123,7 +125,7 @@ imit)
 ppo)
   start=${2:?checkpoint}; budget=${3:-300}
   read -r -a over_a <<< "${4:-}"; read -r -a over_b <<< "${5:-agent.algorithm.schedule=fixed}"
-  common=(num_envs=8192 time_budget_s="$budget" save_interval=25 resume="$start"
+  common=(num_envs=8192 time_budget_s="$budget" save_interval=25 git_diff=false resume="$start"
           fixed_actor_normalizer=true critic_warmup_iterations=10 agent.algorithm.learning_rate=1e-4)
   stamp "ppo from $start budget=$budget A=${over_a[*]} B=${over_b[*]}"
   python -m handover.train "${common[@]}" "${over_a[@]}" hydra.run.dir="$runs/ppo_a" > "$runs/ppo_a.log" 2>&1 &

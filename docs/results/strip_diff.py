@@ -2,8 +2,9 @@
 
 On the lent machine the copy's git reports the revision this checkout had when the session began, not the
 temporary commit of ``slim.sh``, so the diff a run attaches is that stale revision against the slim tree
-(16-18 MB) and says nothing about the code that ran. Everything else (schemas, channels, messages, metadata,
-other attachments) is copied as it is.
+(16-22 MB) and says nothing about the code that ran. Everything else (schemas, channels, messages, metadata,
+other attachments) is copied as it is. Since the twentieth session go.sh trains with ``git_diff=false``, which
+stores no diff at all; this is for the runs before it.
 
     python docs/results/strip_diff.py RUN_DIR/metrics.mcap ...
 """

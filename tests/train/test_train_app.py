@@ -197,6 +197,24 @@ def test_a_non_boolean_fixed_actor_normalizer_is_refused(tmp_path):
     assert result.returncode != 0 and "fixed_actor_normalizer='yes_please': must be true or false" in result.stderr
 
 
+def test_git_diff_false_stores_no_code_state(trained_run, tmp_path):
+    """By default a run keeps the checkout's diff in git/ and in its metrics; git_diff=false keeps neither."""
+    from mcap.reader import make_reader
+
+    def attachments(run_dir):
+        with (run_dir / "metrics.mcap").open("rb") as stream:
+            return [a.name for a in make_reader(stream).iter_attachments()]
+
+    default_dir, _ = trained_run
+    stored = [f"git/{path.name}" for path in (default_dir / "git").iterdir()]  # <checkout dir name>.diff
+    assert len(stored) == 1 and attachments(default_dir) == stored
+    run_dir = tmp_path / "run"
+    check_ok(run_app(*TINY, "max_iterations=1", "git_diff=false", f"hydra.run.dir={run_dir}"))
+    assert not any((run_dir / "git").iterdir()) and attachments(run_dir) == []  # RSL-RL makes the dir either way
+    result = run_app(*TINY, "git_diff=maybe", f"hydra.run.dir={tmp_path / 'bad'}")
+    assert result.returncode != 0 and "git_diff='maybe': must be true or false" in result.stderr
+
+
 def test_checkpoints_are_never_overwritten(tmp_path):
     """Writing a checkpoint over an existing file raises and leaves the file untouched."""
     path = tmp_path / "model_0.pt"
