@@ -27,14 +27,16 @@ reference = quat[labels == "success"]
 reference = reference * np.sign(reference @ reference[0])[:, None]  # one hemisphere: q and -q are one rotation
 reference = reference.mean(axis=0) / np.linalg.norm(reference.mean(axis=0))
 rotation = 2 * np.arccos(np.clip(np.abs(quat @ reference), 0, 1))
+
+
+def spread(v, fmt):  # mean (min..max)
+    return f"{v.mean():{fmt}} ({v.min():{fmt}}..{v.max():{fmt}})"
+
+
 for ending in ("success", "timeout at target, giver touching", "drop after grasp", "timeout short of target"):
     m = labels == ending
     if not m.any():
         continue
     p, d, r = giver[m], distance[m], rotation[m]
-
-    def spread(v, fmt):  # mean (min..max)
-        return f"{v.mean():{fmt}} ({v.min():{fmt}}..{v.max():{fmt}})"
-
     print(f"{ending:36s} n={m.sum():3d}  giver palm x {spread(p[:, 0], '+.3f')}  y {p[:, 1].mean():+.3f}"
           f"  z {spread(p[:, 2], '+.3f')}  to target {spread(d, '.3f')} m  rotated {spread(r, '.2f')} rad")
