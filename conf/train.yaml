@@ -31,6 +31,6 @@ expert:               # the scripted receiver beside PPO (handover/runner/expert
   decay: 1.0          # the weight's factor per iteration (DAPG's lambda_1), in (0, 1]
 fixed_actor_normalizer: false  # true: the actor's observation normaliser keeps the statistics it starts with (a warm start's)
 device: null          # torch device of the policy; null = the env's device
-git_diff: true        # store the checkout's uncommitted changes (git/<repo>.diff, attached to metrics.mcap); false: not
-                      # (a copy of the tree whose git history is not the code's: docs/results/go.sh)
+git_diff: true        # store the uncommitted changes of the checkout and of RSL-RL's repo, if it has one (git/<repo>.diff,
+                      # attached to metrics.mcap); false: none (a copy whose git history is not the code's: docs/results/go.sh)
 env_factory: handover.task:make_env   # "module:function" that builds the VecEnv from this config

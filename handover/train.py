@@ -82,8 +82,12 @@ def train(cfg: DictConfig) -> None:
         runner = HandoverRunner(env, train_cfg, run_dir if rank.is_main else None, device, deadline=deadline,
                                 critic_warmup_iterations=cfg.critic_warmup_iterations,
                                 fixed_actor_normalizer=cfg.fixed_actor_normalizer, evaluator=evaluator)  # fmt: skip
-        if cfg.git_diff:  # RSL-RL's code state: the checkout's uncommitted changes, in git/ and metrics.mcap
+        # RSL-RL's code state: the uncommitted changes of each listed repository (its own, if it is installed
+        # inside one, and this checkout), in git/ and metrics.mcap.
+        if cfg.git_diff:
             runner.add_git_repo_to_log(str(REPO_DIR))
+        else:
+            runner.logger.git_status_repos.clear()
         if isinstance(runner.alg, ExpertGuidedPPO):  # runner_config chose it for expert.coef != 0
             from handover.scripted import receiver_from_config, scripted_labels
 

@@ -25,20 +25,23 @@ METRIC_CHANNELS = RUNNER_CHANNELS | {"Episode"}
 """Channels of every iteration with the fake env, which logs ``extras["log"]`` at every step."""
 
 
-def app_env() -> dict[str, str]:
-    """Environment of the app subprocess: one torch thread (2 shared CI cores), repo importable."""
-    return {**os.environ, "OMP_NUM_THREADS": "1", "PYTHONPATH": str(REPO_DIR)}
+def app_env(*first_on_path: Path) -> dict[str, str]:
+    """Environment of the app subprocess: one torch thread (2 shared CI cores), repo importable (after
+    ``first_on_path``, whose packages shadow installed ones)."""
+    path = os.pathsep.join(str(folder) for folder in (*first_on_path, REPO_DIR))
+    return {**os.environ, "OMP_NUM_THREADS": "1", "PYTHONPATH": path}
 
 
 def app_command(*overrides: str) -> list[str]:
     return [sys.executable, "-m", "handover.train", *overrides]
 
 
-def run_app(*overrides: str, timeout: float = 300) -> subprocess.CompletedProcess:
+def run_app(
+    *overrides: str, timeout: float = 300, first_on_path: tuple[Path, ...] = ()
+) -> subprocess.CompletedProcess:
     """Run the app to completion from the repo root; returns the finished process (not checked)."""
-    return subprocess.run(
-        app_command(*overrides), cwd=REPO_DIR, env=app_env(), capture_output=True, text=True, timeout=timeout
-    )
+    command, env = app_command(*overrides), app_env(*first_on_path)
+    return subprocess.run(command, cwd=REPO_DIR, env=env, capture_output=True, text=True, timeout=timeout)
 
 
 def check_ok(result: subprocess.CompletedProcess) -> subprocess.CompletedProcess:

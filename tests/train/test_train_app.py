@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import random
+import shutil
 import signal
 import subprocess
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -197,20 +199,31 @@ def test_a_non_boolean_fixed_actor_normalizer_is_refused(tmp_path):
     assert result.returncode != 0 and "fixed_actor_normalizer='yes_please': must be true or false" in result.stderr
 
 
-def test_git_diff_false_stores_no_code_state(trained_run, tmp_path):
-    """By default a run keeps the checkout's diff in git/ and in its metrics; git_diff=false keeps neither."""
+def test_git_diff_false_stores_no_code_state(tmp_path):
+    """By default a run keeps the diffs of this checkout and of RSL-RL's repository (here a copy in a fresh git
+    repository, as where pyenv installs it inside its own) in git/ and in its metrics; git_diff=false keeps none."""
+    import rsl_rl
     from mcap.reader import make_reader
 
     def attachments(run_dir):
         with (run_dir / "metrics.mcap").open("rb") as stream:
-            return [a.name for a in make_reader(stream).iter_attachments()]
+            return sorted(a.name for a in make_reader(stream).iter_attachments())
 
-    default_dir, _ = trained_run
-    stored = [f"git/{path.name}" for path in (default_dir / "git").iterdir()]  # <checkout dir name>.diff
-    assert len(stored) == 1 and attachments(default_dir) == stored
-    run_dir = tmp_path / "run"
-    check_ok(run_app(*TINY, "max_iterations=1", "git_diff=false", f"hydra.run.dir={run_dir}"))
-    assert not any((run_dir / "git").iterdir()) and attachments(run_dir) == []  # RSL-RL makes the dir either way
+    rsl_rl_repo = tmp_path / "rsl_rl_repo"
+    shutil.copytree(Path(rsl_rl.__file__).parent, rsl_rl_repo / "rsl_rl")
+    git = ["git", "-C", str(rsl_rl_repo), "-c", "user.name=test", "-c", "user.email=test@example.com"]
+    subprocess.run(["git", "init", "-q", str(rsl_rl_repo)], check=True)
+    subprocess.run([*git, "add", "."], check=True)
+    subprocess.run([*git, "commit", "-q", "-m", "a copy of RSL-RL"], check=True)  # RSL-RL skips a repo w/o HEAD
+    runs = {}
+    for git_diff in ("true", "false"):
+        runs[git_diff] = tmp_path / f"run_{git_diff}"
+        overrides = (*TINY, "max_iterations=1", f"git_diff={git_diff}", f"hydra.run.dir={runs[git_diff]}")
+        check_ok(run_app(*overrides, first_on_path=(rsl_rl_repo,)))
+    stored = sorted(f"git/{path.name}" for path in (runs["true"] / "git").iterdir())
+    assert stored == sorted(["git/rsl_rl_repo.diff", f"git/{REPO_DIR.name}.diff"])
+    assert attachments(runs["true"]) == stored
+    assert not any((runs["false"] / "git").iterdir()) and attachments(runs["false"]) == []  # RSL-RL makes the dir
     result = run_app(*TINY, "git_diff=maybe", f"hydra.run.dir={tmp_path / 'bad'}")
     assert result.returncode != 0 and "git_diff='maybe': must be true or false" in result.stderr
 
