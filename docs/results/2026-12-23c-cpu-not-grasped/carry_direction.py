@@ -5,6 +5,7 @@ vector from the grasp frame to the target at reset in the giver palm frame (the 
 is fixed in that frame at reset), mean and spread per axis, and the drops' share by its palm-y component."""
 
 import collections
+import itertools
 import sys
 from pathlib import Path
 
@@ -36,7 +37,7 @@ for ending in ("success", "drop after grasp", "timeout at target, giver touching
 for axis, name in enumerate("xyz"):
     edges = np.quantile(in_palm[:, axis], [0, 0.25, 0.5, 0.75, 1])
     shares = []
-    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+    for lo, hi in itertools.pairwise(edges):
         m = (in_palm[:, axis] >= lo) & (in_palm[:, axis] <= hi)
         shares.append(f"[{lo:+.2f},{hi:+.2f}]: drops {np.sum(labels[m] == 'drop after grasp')}/{m.sum()}, "
                       f"successes {np.sum(labels[m] == 'success')}")

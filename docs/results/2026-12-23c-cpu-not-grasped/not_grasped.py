@@ -83,7 +83,8 @@ for label, worlds in sorted(groups.items()):
     print(f"{label}: {len(worlds)} | furthest phase {dict(reached)} | carry steps before the grasp, median "
           f"{statistics.median(int(carry_before_grasp[w]) for w in worlds)}, worlds with any "
           f"{sum(int(carry_before_grasp[w]) > 0 for w in worlds)} | most thumb sensors touching, median "
-          f"{statistics.median(int(most_thumbs[w]) for w in worlds)}, none {sum(int(most_thumbs[w]) == 0 for w in worlds)}"
+          f"{statistics.median(int(most_thumbs[w]) for w in worlds)}, "
+          f"none {sum(int(most_thumbs[w]) == 0 for w in worlds)}"
           f" | most non-thumb sum, median {statistics.median(float(most_non_thumb[w]) for w in worlds):.2f}")
     if label == "timeout not grasped":
         for w in worlds:

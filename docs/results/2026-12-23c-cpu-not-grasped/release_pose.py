@@ -10,7 +10,8 @@ replaces that pose, per joint, by a mix of the object's giver grasp targets (``o
 - ``fingers``: only the fingers open, the thumb holds;
 - ``curl``: the fingers' proximal joints (j1) open, their outer joints (j2, j3) and the thumb hold.
 
-The scripted receiver's first episode in each of 192 worlds, the draws of ``2026-12-21-cpu-inset/scripted_endings.py``."""
+The scripted receiver's first episode in each of 192 worlds, the draws of
+``2026-12-21-cpu-inset/scripted_endings.py``."""
 
 import collections
 import sys
