@@ -13,6 +13,7 @@ defaults:
   - agent: default
   - scripted: default
   - _self_
+  - experiment: null            # a named recipe over all of the above (conf/experiment/)
 
 seed: 0
 num_envs: null          # worlds (per object); null = the sim preset's (sim.num_envs)

@@ -12,6 +12,7 @@ defaults:
   - scripted: default          # the expert of expert.coef
   - shared/thresholds@eval.thresholds
   - _self_
+  - experiment: null            # a named recipe over all of the above (conf/experiment/)
 
 seed: 0
 num_envs: ${agent.num_envs}             # worlds (per object); null = the sim preset's (sim.num_envs)

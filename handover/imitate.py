@@ -160,9 +160,11 @@ def run_imitation(cfg: DictConfig, run_dir: Path) -> dict:
     from handover.evaluate import write_new
     from handover.runner import acting_runner, seed_everything, settle_sim
     from handover.scripted import ScriptedPolicy, receiver_from_config
+    from handover.sim.config import refuse_foreign_keys
     from handover.task import make_env
     from handover.task.multi_object import object_configs
 
+    refuse_foreign_keys(cfg, "imitate")
     for key in ("rounds", "steps_per_round", "fit_steps", "mini_batch_size"):
         if int(cfg[key]) < 1:
             raise ValueError(f"{key}={cfg[key]} must be >= 1")

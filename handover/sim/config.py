@@ -157,6 +157,32 @@ def compose_config(overrides: Sequence[str] = (), config_name: str = "train") ->
         return compose(config_name, overrides=list(overrides))
 
 
+def refuse_foreign_keys(cfg: DictConfig, config_name: str) -> None:
+    """Refuse a composed ``conf/<config_name>.yaml`` with a top-level key that neither it nor its defaults list
+    gives, naming them: composition lets a global preset add keys, so an ``experiment`` written for another
+    entry point (``four_objects``, for ``handover.train``, in ``handover.imitate``) would pass unread. Not for
+    ``handover.train``, whose ``env_factory`` may read keys of its own (``+fake_env.obs_dim=20``)."""
+    foreign = sorted(set(cfg) - _own_keys(config_name))
+    if foreign:
+        raise ValueError(f"{', '.join(foreign)}: not keys of conf/{config_name}.yaml; an experiment preset written "
+                         f"for another entry point? (conf/experiment/, each file's first lines name its entry point)")
+
+
+def _own_keys(config_name: str) -> set[str]:
+    """Top-level keys of ``conf/<config_name>.yaml`` composed: its own, one per group of its defaults list (the
+    group's name or its ``@package``), and those of a primary config it extends (``tables`` extends ``evaluate``)."""
+    primary = OmegaConf.load(CONF_DIR / f"{config_name}.yaml")
+    keys = {key for key in primary if key != "defaults"}
+    for entry in primary.get("defaults", []):
+        name = entry if isinstance(entry, str) else next(iter(entry))
+        path, _, package = name.partition("@")
+        if isinstance(entry, str) and not package:
+            keys |= set() if path == "_self_" else _own_keys(path)
+        else:
+            keys.add((package or path).split(".")[0])
+    return keys
+
+
 def group_choices(group: str) -> list[str]:
     """The preset names of config group ``group`` (``conf/<group>/*.yaml``)."""
     return sorted(path.stem for path in (CONF_DIR / group).glob("*.yaml"))
