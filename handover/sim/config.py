@@ -176,8 +176,10 @@ def _own_keys(config_name: str) -> set[str]:
     for entry in primary.get("defaults", []):
         name = entry if isinstance(entry, str) else next(iter(entry))
         path, _, package = name.partition("@")
-        if isinstance(entry, str) and not package:
-            keys |= set() if path == "_self_" else _own_keys(path)
+        if path == "_self_":
+            continue
+        if isinstance(entry, str) and not package:  # another primary config, merged at the root
+            keys |= _own_keys(path)
         else:
             keys.add((package or path).split(".")[0])
     return keys
