@@ -40,19 +40,57 @@ from handover.evaluation import (
 log = logging.getLogger(__name__)
 
 
-def _checkpoint_policy(cfg: DictConfig, env, device: str):
-    """The deterministic actor of the checkpoint; refuses one that does not fit the env and agent config."""
-    from handover.runner import acting_runner, resolve_checkpoint
+def _checkpoint_file(cfg: DictConfig) -> Path:
+    """The checkpoint file of ``cfg.checkpoint`` (a run dir: its latest ``model_<it>.pt``)."""
+    from handover.runner import resolve_checkpoint
 
     if cfg.checkpoint is None:
         raise ValueError("policy=checkpoint needs checkpoint=<run dir or model_<it>.pt> (or use policy=scripted)")
-    path = resolve_checkpoint(to_absolute_path(str(cfg.checkpoint)))
+    return resolve_checkpoint(to_absolute_path(str(cfg.checkpoint)))
+
+
+def _checkpoint_policy(cfg: DictConfig, env, device: str):
+    """The deterministic actor of the checkpoint; refuses one that does not fit the env and agent config."""
+    from handover.runner import acting_runner
+
+    path = _checkpoint_file(cfg)
     runner = acting_runner(cfg.agent, env, device)
     runner.load(str(path))  # CheckpointMismatchError names the tensors of another obs size
     log.info("policy: %s (iteration %s), actions %s", path, runner.current_learning_iteration, cfg.actions)
     policy = runner.get_inference_policy(device)
     sampled = cfg.actions == "sampled"
     return lambda obs: policy(obs.to(device), stochastic_output=sampled).to(env.device)
+
+
+TRAINING_ONLY_TASK_KEYS = ("success_counts_as_timeout", "log_interval")
+"""``task`` keys that change what training sees (bootstrapping, logging), never what an actor does."""
+
+
+def differences_from_training(cfg: DictConfig, checkpoint: Path) -> dict[str, list]:
+    """The ``task`` and ``scene`` values this evaluation has unlike the run that wrote ``checkpoint``, by its
+    ``.hydra/config.yaml`` (none without one): ``{"task.grasp_end_inset": [trained, evaluated]}``. Keys the run's
+    config has not (added since) are left out. Such a difference may be the point of an evaluation, so it is
+    reported, not refused."""
+    trained_file = checkpoint.parent / ".hydra" / "config.yaml"
+    if not trained_file.is_file():
+        return {}
+    trained = OmegaConf.load(trained_file)
+    differences = {}
+    for group in ("task", "scene"):
+        was = _leaves(OmegaConf.to_container(trained[group], resolve=True)) if group in trained else {}
+        now = _leaves(OmegaConf.to_container(cfg[group], resolve=True))
+        for key in sorted(set(was) & set(now)):
+            if was[key] != now[key] and not (group == "task" and key in TRAINING_ONLY_TASK_KEYS):
+                differences[f"{group}.{key}"] = [was[key], now[key]]
+    return differences
+
+
+def _leaves(node: dict, prefix: str = "") -> dict:
+    """A nested dict's values by dotted key (lists are values)."""
+    flat = {}
+    for key, value in node.items():
+        flat.update(_leaves(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value})
+    return flat
 
 
 def _scripted_policy(cfg: DictConfig, env):
@@ -105,6 +143,9 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     env = make_env(cfg)
     device = cfg.device or str(env.device)
     act = _scripted_policy(cfg, env) if cfg.policy == "scripted" else _checkpoint_policy(cfg, env, device)
+    differences = {} if cfg.policy == "scripted" else differences_from_training(cfg, _checkpoint_file(cfg))
+    for key, (trained, evaluated) in differences.items():
+        log.warning("%s: the checkpoint was trained with %r, this evaluation has %r", key, trained, evaluated)
 
     bodies, views = env.scene.torch_views(), env.task_views()
     recorder = None
@@ -138,7 +179,7 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
                          "reward": cfg.reward.distance, "seed": cfg.seed,
                          "episode_length": env.max_episode_length, "worlds": worlds,
                          "speed_window_steps": thresholds.window_steps(env.cfg.sim.control_dt),
-                         "gamma": gamma}  # fmt: skip
+                         "gamma": gamma, "differs_from_training": differences}  # fmt: skip
     summary["episode_records"] = [{**asdict(r), "outcome": classify_episode(r, thresholds)} for r in records]
     run_dir.mkdir(parents=True, exist_ok=True)
     write_new(run_dir / "eval.json", json.dumps(summary, indent=2))
@@ -146,6 +187,9 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     if cfg.actions == "sampled":
         title += ", actions sampled"
     table = markdown_table(summary, title)
+    if differences:
+        table += "\nEvaluated unlike the checkpoint's training: " + ", ".join(
+            f"`{key}` {trained!r} → {evaluated!r}" for key, (trained, evaluated) in differences.items()) + ".\n"
     write_new(run_dir / "eval.md", table)
     metadata = {**run_metadata(), "config": {"yaml": OmegaConf.to_yaml(cfg, resolve=True)}}
     with McapFile(run_dir / "eval.mcap", metadata=metadata) as mcap:

@@ -155,14 +155,43 @@ def _save_checkpoint(cfg: DictConfig, group_dims: dict[str, int], path: Path) ->
     HandoverRunner(_ObsOnlyEnv(group_dims), train_cfg, None, "cpu").save(str(path))
 
 
+def _write_training_config(run_dir: Path, *overrides: str) -> None:
+    """The ``.hydra/config.yaml`` that ``handover.train`` with ``overrides`` would leave in ``run_dir``."""
+    (run_dir / ".hydra").mkdir(parents=True)
+    OmegaConf.save(compose_config(overrides, "train"), run_dir / ".hydra" / "config.yaml")
+
+
+def test_differences_from_training_name_the_task_and_scene_keys_that_change_the_episodes(tmp_path):
+    """Keys that change what the actor does are named with both values; training-only ones, keys the run's config
+    lacks and a checkpoint without a run config give none."""
+    from handover.evaluate import differences_from_training
+
+    cfg = compose_evaluate("sim=cpu", "scene.receiver_hand_open_q.thj0=0.3")
+    checkpoint = tmp_path / "model_0.pt"
+    assert differences_from_training(cfg, checkpoint) == {}  # no .hydra/ beside it
+    _write_training_config(tmp_path, "task.grasp_end_inset=0.05", "task.success_counts_as_timeout=true",
+                           "task.log_interval=10", "reward.manipulation_needs_hold=true")  # fmt: skip
+    assert differences_from_training(cfg, checkpoint) == {"task.grasp_end_inset": [0.05, None],
+                                                          "scene.receiver_hand_open_q.thj0": [0.263, 0.3]}  # fmt: skip
+    trained = OmegaConf.load(tmp_path / ".hydra" / "config.yaml")
+    del trained.task.grasp_end_inset  # a run from before the key existed
+    OmegaConf.save(trained, tmp_path / ".hydra" / "config.yaml")
+    assert differences_from_training(cfg, checkpoint) == {"scene.receiver_hand_open_q.thj0": [0.263, 0.3]}
+
+
 @pytest.mark.slow
 def test_fitting_checkpoint_is_evaluated(tmp_path):
+    """A run dir's latest checkpoint is evaluated; the task key its run was trained with otherwise is reported in
+    eval.json and eval.md."""
     from handover.evaluate import run_evaluation
 
     cfg = compose_evaluate(*SMALL, f"checkpoint={tmp_path}")  # a run dir: its latest model_<it>.pt
     _save_checkpoint(cfg, {"policy": POLICY_OBS_DIM}, tmp_path / "model_0.pt")
+    _write_training_config(tmp_path, "task.grasp_end_inset=0.05", *SMALL[2:])
     summary = run_evaluation(cfg, tmp_path / "eval")
     assert summary["episodes"] == 4 and summary["config"]["policy"] == "checkpoint"
+    assert summary["config"]["differs_from_training"] == {"task.grasp_end_inset": [0.05, None]}
+    assert "`task.grasp_end_inset` 0.05 → None" in (tmp_path / "eval" / "eval.md").read_text()
     assert (tmp_path / "eval" / "eval.json").exists() and (tmp_path / "eval" / "eval.md").exists()
     assert len(read_tables(tmp_path / "eval" / "eval.mcap")["episodes"]["world"]) == 4
     with pytest.raises(FileExistsError, match=r"already holds eval\.json, eval\.md, eval\.mcap"):
