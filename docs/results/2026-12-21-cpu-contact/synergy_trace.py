@@ -6,20 +6,11 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "2026-12-21-cpu-failures"))
-from prototype import expert_env
+from prototype import expert_env, record_phases
 
 from handover import scripted
 
-phases = {}
-phase_of = scripted.ScriptedReceiver._phase
-
-
-def phase_kept(self, *args):
-    phases["last"] = phase_of(self, *args)
-    return phases["last"]
-
-
-scripted.ScriptedReceiver._phase = phase_kept
+phases = record_phases()
 _, env, receiver = expert_env(sys.argv[1], sys.argv[2:], worlds=16)
 policy, views, bodies = scripted.ScriptedPolicy(env, receiver), env.task_views(), env.scene.torch_views()
 obs = env.reset()["policy"]

@@ -32,6 +32,20 @@ def carry_to(change) -> None:
     scripted.ScriptedReceiver._hand_goal = changed_hand_goal
 
 
+def record_phases() -> dict:
+    """Make every scripted receiver keep its last step's phases (APPROACH, CLOSE, CARRY per world) under
+    ``"last"`` of the returned dict, by wrapping ``ScriptedReceiver._phase``."""
+    phases = {}
+    phase_of = scripted.ScriptedReceiver._phase
+
+    def phase_kept(self, *args):
+        phases["last"] = phase_of(self, *args)
+        return phases["last"]
+
+    scripted.ScriptedReceiver._phase = phase_kept
+    return phases
+
+
 def first_episode_endings(env, policy) -> collections.Counter:
     """Run ``policy`` (observations -> actions) in ``env`` until every world's first episode ended; the count
     of each ending."""

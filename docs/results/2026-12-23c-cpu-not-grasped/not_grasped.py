@@ -13,7 +13,7 @@ from pathlib import Path
 import torch
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "2026-12-21-cpu-failures"))
-from prototype import expert_env
+from prototype import expert_env, record_phases
 
 from handover import scripted
 from handover.kernels import episode as ek
@@ -23,17 +23,7 @@ WEIGHTS = {"proximal": 0.65, "medial": 0.65, "fingertip": 0.4, "thumb": 0.65, "p
 THUMB = torch.tensor([c == "thumb" for c in SENSOR_CLASSES])
 NON_THUMB_WEIGHT = torch.tensor([0.0 if c == "thumb" else WEIGHTS[c] for c in SENSOR_CLASSES])
 
-phase_of_step = {}
-phase = scripted.ScriptedReceiver._phase
-
-
-def recorded_phase(self, *args):
-    phase_of_step["now"] = phase(self, *args)
-    return phase_of_step["now"]
-
-
-scripted.ScriptedReceiver._phase = recorded_phase
-
+phases = record_phases()
 _, env, receiver = expert_env(sys.argv[1], sys.argv[2:], worlds=192)
 policy = scripted.ScriptedPolicy(env, receiver)
 views = env.task_views()
@@ -48,7 +38,7 @@ obs = env.reset()["policy"]
 for _ in range(env.max_episode_length):
     actions = policy(obs)
     pending = first == 0
-    now = phase_of_step["now"].cpu()
+    now = phases["last"].cpu()
     furthest[pending] = torch.maximum(furthest, now)[pending]
     carry_before_grasp[pending & (now == scripted.CARRY) & ~views["grasped"].cpu()] += 1
     out, _, dones, _ = env.step(actions)
