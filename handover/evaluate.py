@@ -49,11 +49,11 @@ def _checkpoint_file(cfg: DictConfig) -> Path:
     return resolve_checkpoint(to_absolute_path(str(cfg.checkpoint)))
 
 
-def _checkpoint_policy(cfg: DictConfig, env, device: str):
-    """The deterministic actor of the checkpoint; refuses one that does not fit the env and agent config."""
+def _checkpoint_policy(cfg: DictConfig, path: Path, env, device: str):
+    """The actor of checkpoint ``path`` acting as ``cfg.actions`` says; refuses one that does not fit the env and
+    agent config."""
     from handover.runner import acting_runner
 
-    path = _checkpoint_file(cfg)
     runner = acting_runner(cfg.agent, env, device)
     runner.load(str(path))  # CheckpointMismatchError names the tensors of another obs size
     log.info("policy: %s (iteration %s), actions %s", path, runner.current_learning_iteration, cfg.actions)
@@ -142,8 +142,11 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
     torch.manual_seed(cfg.seed)
     env = make_env(cfg)
     device = cfg.device or str(env.device)
-    act = _scripted_policy(cfg, env) if cfg.policy == "scripted" else _checkpoint_policy(cfg, env, device)
-    differences = {} if cfg.policy == "scripted" else differences_from_training(cfg, _checkpoint_file(cfg))
+    if cfg.policy == "scripted":
+        act, differences = _scripted_policy(cfg, env), {}
+    else:
+        checkpoint = _checkpoint_file(cfg)
+        act, differences = _checkpoint_policy(cfg, checkpoint, env, device), differences_from_training(cfg, checkpoint)
     for key, (trained, evaluated) in differences.items():
         log.warning("%s: the checkpoint was trained with %r, this evaluation has %r", key, trained, evaluated)
 

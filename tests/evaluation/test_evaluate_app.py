@@ -229,14 +229,14 @@ def test_sampled_actions_are_drawn_around_the_mean(tmp_path):
     the action ``actions=mean`` repeats exactly."""
     from handover.evaluate import _checkpoint_policy
 
-    cfg = compose_evaluate(*SMALL, f"checkpoint={tmp_path / 'model_0.pt'}")
+    cfg = compose_evaluate(*SMALL)
     _save_checkpoint(cfg, {"policy": POLICY_OBS_DIM}, tmp_path / "model_0.pt")
     env = _ObsOnlyEnv({"policy": POLICY_OBS_DIM})
     obs = TensorDict({"policy": torch.randn(2, POLICY_OBS_DIM, generator=torch.Generator().manual_seed(0))},
                      batch_size=[2])  # fmt: skip
-    mean_policy = _checkpoint_policy(cfg, env, "cpu")
+    mean_policy = _checkpoint_policy(cfg, tmp_path / "model_0.pt", env, "cpu")
     cfg.actions = "sampled"
-    sampled_policy = _checkpoint_policy(cfg, env, "cpu")
+    sampled_policy = _checkpoint_policy(cfg, tmp_path / "model_0.pt", env, "cpu")
     with torch.inference_mode():
         mean = mean_policy(obs)
         torch.testing.assert_close(mean_policy(obs), mean, rtol=0, atol=0)
