@@ -2,7 +2,7 @@
 ``python carry_direction.py OBJECT [OVERRIDES...]`` (the scripted receiver of the four-object imitation, each
 world's first episode of 192, the draws of ``2026-12-21-cpu-inset/scripted_endings.py``). Per ending, the unit
 vector from the grasp frame to the target at reset in the giver palm frame (the carry's direction; the object
-is fixed in that frame at reset), mean and spread per axis, and the drops' share by its palm-y component."""
+is fixed in that frame at reset), mean and spread per axis; then drops and successes by quartile of each axis."""
 
 import collections
 import itertools

@@ -17,14 +17,11 @@ from prototype import expert_env, record_phases
 
 from handover import scripted
 from handover.kernels import episode as ek
-from handover.task.env import SENSOR_CLASSES
-
-WEIGHTS = {"proximal": 0.65, "medial": 0.65, "fingertip": 0.4, "thumb": 0.65, "palm": 0.4, "other": 0.15}
-THUMB = torch.tensor([c == "thumb" for c in SENSOR_CLASSES])
-NON_THUMB_WEIGHT = torch.tensor([0.0 if c == "thumb" else WEIGHTS[c] for c in SENSOR_CLASSES])
 
 phases = record_phases()
 _, env, receiver = expert_env(sys.argv[1], sys.argv[2:], worlds=192)
+THUMB = torch.from_numpy(env._contact_thumb.numpy())  # the env's grasp rule: its thumb mask and weights
+NON_THUMB_WEIGHT = torch.from_numpy(env._contact_units.numpy() * 1e-6).float() * ~THUMB
 policy = scripted.ScriptedPolicy(env, receiver)
 views = env.task_views()
 n = env.num_envs
