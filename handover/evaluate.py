@@ -36,6 +36,7 @@ from handover.evaluation import (
     run_episodes,
     summarize,
 )
+from handover.logging import flatten
 
 log = logging.getLogger(__name__)
 
@@ -77,20 +78,12 @@ def differences_from_training(cfg: DictConfig, checkpoint: Path) -> dict[str, li
     trained = OmegaConf.load(trained_file)
     differences = {}
     for group in ("task", "scene"):
-        was = _leaves(OmegaConf.to_container(trained[group], resolve=True)) if group in trained else {}
-        now = _leaves(OmegaConf.to_container(cfg[group], resolve=True))
+        was = flatten(OmegaConf.to_container(trained[group], resolve=True), ".") if group in trained else {}
+        now = flatten(OmegaConf.to_container(cfg[group], resolve=True), ".")
         for key in sorted(set(was) & set(now)):
             if was[key] != now[key] and not (group == "task" and key in TRAINING_ONLY_TASK_KEYS):
                 differences[f"{group}.{key}"] = [was[key], now[key]]
     return differences
-
-
-def _leaves(node: dict, prefix: str = "") -> dict:
-    """A nested dict's values by dotted key (lists are values)."""
-    flat = {}
-    for key, value in node.items():
-        flat.update(_leaves(value, f"{prefix}{key}.") if isinstance(value, dict) else {f"{prefix}{key}": value})
-    return flat
 
 
 def _scripted_policy(cfg: DictConfig, env):

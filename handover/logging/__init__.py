@@ -10,7 +10,7 @@ from typing import Any
 
 from handover.logging.mcap_file import CHUNK_SIZE_BYTES, McapFile
 from handover.logging.metrics_writer import McapMetricsWriter, split_tag
-from handover.logging.reader import Table, TruncatedMcapWarning, read_metadata, read_metrics, read_tables
+from handover.logging.reader import Table, TruncatedMcapWarning, flatten, read_metadata, read_metrics, read_tables
 from handover.logging.run_files import METRICS_FILE_NAME, metrics_files, next_metrics_file_name
 from handover.logging.run_info import VERSIONED_PACKAGES, git_revision, package_versions, run_metadata
 from handover.logging.shutdown import install_sigterm_handler
@@ -24,6 +24,7 @@ __all__ = [
     "McapMetricsWriter",
     "Table",
     "TruncatedMcapWarning",
+    "flatten",
     "git_revision",
     "install_sigterm_handler",
     "metrics_files",

@@ -79,11 +79,12 @@ def _warn_truncated(path: Path) -> None:
     )
 
 
-def _flatten(row: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+def flatten(row: dict[str, Any], separator: str = "/", prefix: str = "") -> dict[str, Any]:
+    """A nested dict's values by their joined keys (``{"a": {"b": 1}}`` -> ``{"a/b": 1}``; lists are values)."""
     flat: dict[str, Any] = {}
     for key, value in row.items():
         if isinstance(value, dict):
-            flat.update(_flatten(value, f"{prefix}{key}/"))
+            flat.update(flatten(value, separator, f"{prefix}{key}{separator}"))
         else:
             flat[f"{prefix}{key}"] = value
     return flat
@@ -99,7 +100,7 @@ def _read_file(path: Path) -> tuple[dict[str, list[dict[str, Any]]], dict[str, d
             topics[record.id] = record.topic
             rows.setdefault(record.topic, [])
         elif isinstance(record, Message):
-            rows[topics[record.channel_id]].append(_flatten(json.loads(record.data)))
+            rows[topics[record.channel_id]].append(flatten(json.loads(record.data)))
         elif isinstance(record, Metadata):
             metadata[record.name] = dict(record.metadata)
     return rows, metadata
