@@ -66,10 +66,10 @@ evaluate_four() {  # evaluate_four PREFIX OVERRIDES...: the four objects with an
 }
 
 task_overrides() {  # the training overrides an evaluation needs too: the actor's observation groups, the grasp
-  # frame, the contact frictions
+  # frame, the contact frictions, the solver's options
   local o; for o in "$@"; do
     [[ $o == task.*_obs=* || $o == agent.obs_groups* || $o == task.grasp_end_inset=* || $o == sim.*_friction=* \
-       || $o == object.friction=* ]] && echo "$o"
+       || $o == object.friction=* || $o == sim.solver.* ]] && echo "$o"
   done
 }
 
