@@ -2,11 +2,13 @@
 actions of the agent's policy network (``--policy mlp``: env + policy inference).
 
 Each case builds the env (scene, reset bank, buffers), takes a first step (graph capture), a few
-untimed warm-up steps, then times ``--steps`` steps. ``--policy mlp`` acts with a freshly initialised
-actor of ``conf/agent/<--agent>`` (the runner's inference policy, observation normaliser included),
-as a rollout does minus the learning. The first env built in the process pays for
-loading (or, with an empty ``--kernel-cache``, compiling) every Warp module: its ``build_s`` is the
-cold start; ``warm_build_s`` rebuilds the first case once more with everything loaded.
+untimed warm-up steps, then times ``--steps`` steps, then takes ``--buffer-steps`` more, untimed, reading
+after each how full the solver's buffers are (the right size of ``njmax``/``nconmax``).
+``--policy mlp`` acts with a freshly initialised actor of ``conf/agent/<--agent>`` (the runner's
+inference policy, observation normaliser included), as a rollout does minus the learning. The first
+env built in the process pays for loading (or, with an empty ``--kernel-cache``, compiling) every
+Warp module: its ``build_s`` is the cold start; ``warm_build_s`` rebuilds the first case once more
+with everything loaded.
 """
 
 from __future__ import annotations
@@ -43,6 +45,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="replay one captured graph per step, step eagerly, or measure both")  # fmt: skip
     parser.add_argument("--steps", type=int, default=200, help="timed env steps")
     parser.add_argument("--warmup", type=int, default=10, help="untimed env steps after the first")
+    parser.add_argument("--buffer-steps", type=int, default=20,
+                        help="untimed env steps after the timed ones: the solver buffers' peak use")  # fmt: skip
 
 
 def task_config(args: argparse.Namespace, worlds: int, *extra: str):
@@ -80,7 +84,8 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
         for _ in range(args.steps):
             obs, rewards, _, _ = env.step(act(obs))
         wp.synchronize()
-    elapsed = time.perf_counter() - t3
+        elapsed = time.perf_counter() - t3
+        buffers = _buffer_use(env, act, obs, args.buffer_steps)
     device = env.scene.device
     row = {
         "device": str(device),
@@ -97,10 +102,24 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
         "bank_accepted": env.bank.arm_q.shape[0],
         "bank_rejection_rate": round(env.bank.rejection_rate, 3),
         "finite": bool(torch.isfinite(obs["policy"]).all() and torch.isfinite(rewards).all()),
+        **buffers,
     }
     row.update(gpu_memory(device))
     del env
     return row
+
+
+def _buffer_use(env, act, obs, steps: int) -> dict:
+    """Peak use of the solver's buffers over ``steps`` more env steps, read after each (its last physics
+    step): contacts in the pool all worlds share (``nconmax`` per world), and constraint rows in the
+    busiest world (``njmax`` each). Reading stalls the GPU, hence outside the timed steps."""
+    data = env.scene.solver.mjw_data
+    contacts = rows = 0
+    for _ in range(steps):
+        obs, *_ = env.step(act(obs))
+        contacts = max(contacts, int(data.nacon.numpy()[0]))
+        rows = max(rows, int(data.nefc.numpy().max()))
+    return {"contacts_peak": contacts, "contact_capacity": data.naconmax, "constraint_rows_peak": rows}
 
 
 def _policy(kind: str, cfg, env):

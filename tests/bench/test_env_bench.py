@@ -25,6 +25,10 @@ def test_env_bench_rows_for_random_and_policy_actions(tmp_path, capsys):
         assert row["env_steps_per_s"] > 0 and row["bank_accepted"] > 0
         assert {"build_s", "first_step_s", "warm_build_s"} <= set(row)
         assert row["overrides"] == ["sim.solver.njmax=256"] and row["njmax"] == 256 and row["nconmax"] == 120
+        # the held object touches the giver's hand in every world: contacts and their constraint rows
+        assert row["contact_capacity"] == 2 * 120
+        assert 0 < row["contacts_peak"] <= row["contact_capacity"]
+        assert 0 < row["constraint_rows_peak"] <= 256
 
 
 def test_unknown_policy_fails_with_the_choices(capsys):
