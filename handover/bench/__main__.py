@@ -9,7 +9,7 @@ from handover.bench import env, kernels, scene, train
 BENCHES = {
     "kernels": (kernels.add_arguments, kernels.run_kernels_bench, "reward kernels vs PyTorch"),
     "scene": (scene.add_arguments, scene.run_scene_bench, "bare scene env-steps/s"),
-    "env": (env.add_arguments, env.run_env_bench, "HandoverEnv steps/s with random actions"),
+    "env": (env.add_arguments, env.run_env_bench, "HandoverEnv steps/s (random actions or an actor)"),
     "train": (train.add_arguments, train.run_train_bench, "PPO training env-steps/s (rollout + update)"),
 }
 

@@ -4,11 +4,12 @@ actions of the agent's policy network (``--policy mlp``: env + policy inference)
 Each case builds the env (scene, reset bank, buffers), takes a first step (graph capture), a few
 untimed warm-up steps, then times ``--steps`` steps, then takes ``--buffer-steps`` more, untimed, reading
 after each how full the solver's buffers are (the right size of ``njmax``/``nconmax``).
-``--policy mlp`` acts with a freshly initialised actor of ``conf/agent/<--agent>`` (the runner's
-inference policy, observation normaliser included), as a rollout does minus the learning. The first
-env built in the process pays for loading (or, with an empty ``--kernel-cache``, compiling) every
-Warp module: its ``build_s`` is the cold start; ``warm_build_s`` rebuilds the first case once more
-with everything loaded.
+``--policy mlp`` acts with a freshly initialised actor of ``conf/agent/<--agent>``, or with
+``--checkpoint`` a trained one (the runner's inference policy, observation normaliser included), as a
+rollout does minus the learning; a trained actor grasps and hands over, so its contacts load the
+solver as training does. The first env built in the process pays for loading (or, with an empty
+``--kernel-cache``, compiling) every Warp module: its ``build_s`` is the cold start; ``warm_build_s``
+rebuilds the first case once more with everything loaded.
 """
 
 from __future__ import annotations
@@ -40,7 +41,9 @@ def add_task_arguments(parser: argparse.ArgumentParser) -> None:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_task_arguments(parser)
     parser.add_argument("--policy", choices=["random", "mlp"], default="random",
-                        help="uniform random actions, or the agent's (untrained) actor: env + inference")  # fmt: skip
+                        help="uniform random actions, or the agent's actor: env + inference")  # fmt: skip
+    parser.add_argument("--checkpoint", default=None,
+                        help="with --policy mlp: this trained actor (model_<it>.pt or run dir)")  # fmt: skip
     parser.add_argument("--graph", choices=["on", "off", "both"], default="both",
                         help="replay one captured graph per step, step eagerly, or measure both")  # fmt: skip
     parser.add_argument("--steps", type=int, default=200, help="timed env steps")
@@ -71,7 +74,7 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
     env = make_env(cfg)
     wp.synchronize()
     t1 = time.perf_counter()
-    act = _policy(args.policy, cfg, env)
+    act = _policy(args, cfg, env)
     obs = env.get_observations()
     with torch.inference_mode():
         obs, *_ = env.step(act(obs))
@@ -93,6 +96,7 @@ def _measure(args: argparse.Namespace, worlds: int, graph: bool) -> dict:
         "worlds": worlds,
         "graph": graph,
         "policy": args.policy,
+        "checkpoint": str(args.checkpoint) if args.checkpoint else None,
         "overrides": args.overrides,
         "njmax": cfg.sim.solver.njmax,
         "nconmax": cfg.sim.solver.nconmax,
@@ -122,21 +126,31 @@ def _buffer_use(env, act, obs, steps: int) -> dict:
     return {"contacts_peak": contacts, "contact_capacity": data.naconmax, "constraint_rows_peak": rows}
 
 
-def _policy(kind: str, cfg, env):
-    """Observations -> actions: uniform random in [-1, 1], or the agent's freshly initialised actor."""
+def _policy(args: argparse.Namespace, cfg, env):
+    """Observations -> actions: uniform random in [-1, 1], or the agent's actor, freshly initialised or the
+    trained one of ``--checkpoint`` (whose contacts are a trained rollout's: the buffers' real load)."""
     import torch
 
-    if kind == "random":
+    if args.policy == "random":
         generator = torch.Generator(device=env.device).manual_seed(0)
         shape = (env.num_envs, env.num_actions)
         return lambda obs: torch.rand(shape, generator=generator, device=env.device) * 2 - 1
     from handover.runner import acting_runner
 
-    return acting_runner(cfg.agent, env, env.device).get_inference_policy(env.device)
+    runner = acting_runner(cfg.agent, env, env.device)
+    if args.checkpoint:
+        runner.load(str(args.checkpoint))  # CheckpointMismatchError names the tensors of another obs size
+    return runner.get_inference_policy(env.device)
 
 
 def run_env_bench(args: argparse.Namespace) -> list[dict]:
     """Run every (world count, graph mode) case; print one line per case and return the rows."""
+    if args.checkpoint:
+        if args.policy != "mlp":
+            raise ValueError(f"--checkpoint {args.checkpoint} needs --policy mlp, not --policy {args.policy}")
+        from handover.runner import resolve_checkpoint
+
+        args.checkpoint = resolve_checkpoint(args.checkpoint)  # before any env is built
     use_kernel_cache(args.kernel_cache)
     modes = {"on": [True], "off": [False], "both": [True, False]}[args.graph]
     results = []

@@ -45,7 +45,8 @@ def latest_checkpoint(run_dir: str | Path) -> Path:
 
 
 def resolve_checkpoint(path: str | Path) -> Path:
-    """Return the checkpoint that ``resume=<path>`` means: the file itself, or a run dir's latest.
+    """Return the checkpoint that ``resume=<path>`` (or ``checkpoint=<path>``) means: the file itself, or a
+    run dir's latest.
 
     Raises:
         FileNotFoundError: Nothing at ``path``, or a directory without checkpoints.
@@ -54,7 +55,7 @@ def resolve_checkpoint(path: str | Path) -> Path:
     if path.is_dir():
         return latest_checkpoint(path)
     if not path.is_file():
-        raise FileNotFoundError(f"resume={path}: no such run directory or checkpoint file")
+        raise FileNotFoundError(f"{path}: no such run directory or checkpoint file")
     return path
 
 
