@@ -62,7 +62,8 @@ def test_checkpoint_actor_is_the_one_that_acts(tmp_path):
     checkpoint = tmp_path / "model_0.pt"
     _save_checkpoint(cfg, {"policy": POLICY_OBS_DIM}, checkpoint)
     data = torch.load(checkpoint, weights_only=True)
-    last = max(k for k in data["actor_state_dict"] if k.startswith("mlp.") and k.endswith(".weight"))
+    weights = [k for k in data["actor_state_dict"] if k.startswith("mlp.") and k.endswith(".weight")]
+    last = max(weights, key=lambda k: int(k.split(".")[1]))  # mlp.<layer>.weight
     data["actor_state_dict"][last].zero_()
     data["actor_state_dict"][last.replace("weight", "bias")].fill_(0.3)
     torch.save(data, checkpoint)
