@@ -14,6 +14,10 @@
 #                                          evaluated like imit with their task overrides (observation groups, grasp
 #                                          frame); GO_FINAL_EVAL=0 skips that evaluation (say, for runs that evaluate
 #                                          their checkpoints themselves, eval.episodes=N, and go on in a next call)
+#   bash .gpu/go.sh two SECONDS ["A" "B"]  two trainings on the prism at once with overrides A and B (say from
+#                                          scratch), into two_a and two_b, each resumed from its run dir when that
+#                                          holds a checkpoint (a next call goes on), then evaluated like imit;
+#                                          GO_FINAL_EVAL=0 skips that evaluation
 #   bash .gpu/go.sh eval NAME CKPT ["OVERRIDES"]  CKPT (a checkpoint or run dir) evaluated like imit, with
 #                                          the evaluation OVERRIDES (say obs_noise=sensor), into ev/NAME_*
 #   bash .gpu/go.sh pack                   $OUT/results.tar.xz (no checkpoints, no eval.mcap) and
@@ -73,7 +77,7 @@ task_overrides() {  # the training overrides an evaluation needs too: the actor'
   done
 }
 
-case ${1:?paper|resume|one|tables|imit|ppo|eval|pack} in
+case ${1:?paper|resume|one|tables|imit|ppo|two|eval|pack} in
 paper|resume)
   budget=${2:?seconds}; worlds=${3:?worlds}; read -r -a over <<< "${4:-}"
   stamp "$1: nine trainings, $worlds worlds, $budget s ${over[*]}"
@@ -135,6 +139,18 @@ ppo)
   mapfile -t task_a < <(task_overrides "${over_a[@]}"); mapfile -t task_b < <(task_overrides "${over_b[@]}")
   evaluate_four ppo_a checkpoint="$runs/ppo_a" "${task_a[@]}"
   evaluate_four ppo_b checkpoint="$runs/ppo_b" "${task_b[@]}"
+  ;;
+two)
+  budget=${2:?seconds}; read -r -a over_a <<< "${3:-}"; read -r -a over_b <<< "${4:-}"
+  stamp "two: budget=$budget A=${over_a[*]} B=${over_b[*]}"
+  goes_on() { ls "$runs/$1"/model_*.pt > /dev/null 2>&1 && echo "resume=$runs/$1"; }
+  train two_a time_budget_s="$budget" "${over_a[@]}" $(goes_on two_a) &
+  train two_b time_budget_s="$budget" "${over_b[@]}" $(goes_on two_b) &
+  wait; stamp "two done"
+  [ "${GO_FINAL_EVAL:-1}" = 0 ] && exit 0
+  mapfile -t task_a < <(task_overrides "${over_a[@]}"); mapfile -t task_b < <(task_overrides "${over_b[@]}")
+  evaluate_four two_a checkpoint="$runs/two_a" "${task_a[@]}" "${extra[@]}"
+  evaluate_four two_b checkpoint="$runs/two_b" "${task_b[@]}" "${extra[@]}"
   ;;
 eval)
   name=${2:?name}; start=${3:?checkpoint}; read -r -a over <<< "${4:-}"
