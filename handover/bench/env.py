@@ -34,6 +34,8 @@ def add_task_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--bank-size", type=int, default=None, help="task.bank_size (default: the task preset's)")
     parser.add_argument("--kernel-cache", default=None, help="Warp kernel cache dir (an empty one: cold start)")
     parser.add_argument("--output", default=None, help="write the results as JSON to this path")
+    parser.add_argument("--checkpoint", default=None,
+                        help="a trained agent (model_<it>.pt or run dir) acting instead of a fresh one")  # fmt: skip
     parser.add_argument("overrides", nargs="*", metavar="KEY=VALUE",
                         help="Hydra overrides of the train config, e.g. sim.solver.njmax=500")  # fmt: skip
 
@@ -42,14 +44,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_task_arguments(parser)
     parser.add_argument("--policy", choices=["random", "mlp"], default="random",
                         help="uniform random actions, or the agent's actor: env + inference")  # fmt: skip
-    parser.add_argument("--checkpoint", default=None,
-                        help="with --policy mlp: this trained actor (model_<it>.pt or run dir)")  # fmt: skip
     parser.add_argument("--graph", choices=["on", "off", "both"], default="both",
                         help="replay one captured graph per step, step eagerly, or measure both")  # fmt: skip
     parser.add_argument("--steps", type=int, default=200, help="timed env steps")
     parser.add_argument("--warmup", type=int, default=10, help="untimed env steps after the first")
     parser.add_argument("--buffer-steps", type=int, default=20,
                         help="untimed env steps after the timed ones: the solver buffers' peak use")  # fmt: skip
+
+
+def resolve_checkpoint_argument(args: argparse.Namespace) -> None:
+    """``--checkpoint``, a file or a run dir, as the file it means: checked before any env is built."""
+    if args.checkpoint:
+        from handover.runner import resolve_checkpoint
+
+        args.checkpoint = resolve_checkpoint(args.checkpoint)
 
 
 def task_config(args: argparse.Namespace, worlds: int, *extra: str):
@@ -145,12 +153,9 @@ def _policy(args: argparse.Namespace, cfg, env):
 
 def run_env_bench(args: argparse.Namespace) -> list[dict]:
     """Run every (world count, graph mode) case; print one line per case and return the rows."""
-    if args.checkpoint:
-        if args.policy != "mlp":
-            raise ValueError(f"--checkpoint {args.checkpoint} needs --policy mlp, not --policy {args.policy}")
-        from handover.runner import resolve_checkpoint
-
-        args.checkpoint = resolve_checkpoint(args.checkpoint)  # before any env is built
+    if args.checkpoint and args.policy != "mlp":
+        raise ValueError(f"--checkpoint {args.checkpoint} needs --policy mlp, not --policy {args.policy}")
+    resolve_checkpoint_argument(args)
     use_kernel_cache(args.kernel_cache)
     modes = {"on": [True], "off": [False], "both": [True, False]}[args.graph]
     results = []

@@ -6,6 +6,9 @@ untimed iterations (the first one captures the graph and, in a fresh process, lo
 Warp module), then ``--iterations`` timed ones. The runner has no run dir, so nothing is written: no
 checkpoints, no metrics. Each row gives the median iteration's env-steps/s (``num_envs`` x
 ``num_steps_per_env`` / its wall time) and its split into collection and learning, as RSL-RL times them.
+``--checkpoint`` starts the runner from a trained agent, as ``handover.train resume=`` does: its rollouts
+grasp and carry, so their contacts load the solver as a late training iteration's do (a fresh agent's
+hardly touch the object).
 ``start_s`` is from the start of the first case to the end of its first iteration: the start-up a
 training run pays before its first update (imports of Warp, Newton, torch and RSL-RL included; the
 interpreter's start and argument parsing not).
@@ -20,7 +23,7 @@ import time
 from pathlib import Path
 
 from handover.bench.common import gpu_memory, use_kernel_cache
-from handover.bench.env import add_task_arguments, task_config
+from handover.bench.env import add_task_arguments, resolve_checkpoint_argument, task_config
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -44,6 +47,9 @@ def _measure(args: argparse.Namespace, worlds: int, started: float | None) -> di
     steps_per_iteration = env.num_envs * cfg.agent.num_steps_per_env
     train_cfg = runner_config(cfg, env_steps_per_iteration=steps_per_iteration, metrics_file="unused.mcap")
     runner = HandoverRunner(env, train_cfg, None, str(env.device))
+    if args.checkpoint:
+        runner.load(str(args.checkpoint))
+    checkpoint_iteration = runner.current_learning_iteration  # None: fresh, or an imitation's warm start
     wp.synchronize()
     t1 = time.perf_counter()
 
@@ -64,6 +70,8 @@ def _measure(args: argparse.Namespace, worlds: int, started: float | None) -> di
         "device_name": env.scene.device.name,
         "worlds": worlds,
         "agent": args.agent,
+        "checkpoint": str(args.checkpoint) if args.checkpoint else None,
+        "checkpoint_iteration": checkpoint_iteration,
         "overrides": args.overrides,
         "env_steps_per_iteration": steps_per_iteration,
         "build_s": round(t1 - t0, 2),
@@ -84,6 +92,7 @@ def run_train_bench(args: argparse.Namespace) -> list[dict]:
     if args.warmup < 1 or args.iterations < 1:
         raise ValueError(f"--warmup {args.warmup}, --iterations {args.iterations}: each must be at least 1 (the "
                          "first iteration captures the graph and loads the kernels, so it is never timed)")  # fmt: skip
+    resolve_checkpoint_argument(args)
     use_kernel_cache(args.kernel_cache)
     started = time.perf_counter()
     results = []
