@@ -35,7 +35,7 @@ def add_task_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--kernel-cache", default=None, help="Warp kernel cache dir (an empty one: cold start)")
     parser.add_argument("--output", default=None, help="write the results as JSON to this path")
     parser.add_argument("--checkpoint", default=None,
-                        help="a trained agent (model_<it>.pt or run dir) acting instead of a fresh one")  # fmt: skip
+                        help="start from this trained agent (model_<it>.pt or run dir), not a fresh one")  # fmt: skip
     parser.add_argument("overrides", nargs="*", metavar="KEY=VALUE",
                         help="Hydra overrides of the train config, e.g. sim.solver.njmax=500")  # fmt: skip
 
