@@ -4,7 +4,9 @@
   resumes): ``Training/mean_reward`` against env steps, runs grouped by the reward type of their config
   (``reward.distance`` in the ``config`` metadata record, so seeds of one reward type share a panel).
   A panel shows the mean over seeds, interpolated on a common env-step grid up to the shortest run,
-  with a min-max band.
+  with a min-max band. Runs of one reward type whose configs differ in more than how they were driven
+  (``RUN_BOOKKEEPING``: seed, resume, time budget, ...) are not pooled as seeds: each such variant gets its own
+  mean and band, labelled with the settings it differs in.
 - ``held_out_curves.png``, from every given training run that evaluated its checkpoints (``handover.train
   eval.episodes=N``, channel ``Eval`` of its metrics): one panel per object, the total success of the actor's
   mean on the held-out episodes against env steps, a line per run (beyond the paper).
@@ -91,22 +93,54 @@ def band(curves: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.nd
     return grid, values.mean(axis=0), values.min(axis=0), values.max(axis=0)
 
 
+RUN_BOOKKEEPING = ("seed", "resume", "max_iterations", "time_budget_s", "save_interval", "git_diff", "device", "eval")
+"""Top-level config keys that say how a run was driven, not what it learns: runs that differ only in these are
+seeds of one experiment."""
+
+
+def flat_config(config: dict, prefix: str = "") -> dict[str, object]:
+    """``config`` as ``{"dotted.key": value}`` (lists are values)."""
+    flat = {}
+    for key, value in config.items():
+        if isinstance(value, dict):
+            flat |= flat_config(value, f"{prefix}{key}.")
+        else:
+            flat[f"{prefix}{key}"] = value
+    return flat
+
+
+def variant_labels(configs: list[dict]) -> list[str]:
+    """Per config, the settings in which the configs differ (a ``key=value`` line each, bookkeeping left out); ""
+    for each when they agree but for bookkeeping, as seeds of one experiment do."""
+    flats = [{k: v for k, v in flat_config(c).items() if k.split(".")[0] not in RUN_BOOKKEEPING} for c in configs]
+    keys = sorted({key for flat in flats for key in flat})
+    differing = [key for key in keys if len({repr(flat.get(key)) for flat in flats}) > 1]
+    return ["\n".join(f"{key}={flat.get(key)}" for key in differing) for flat in flats]
+
+
 def reward_figure(run_dirs: list[Path]):
-    """The matplotlib figure: one panel per reward type, sorted by name."""
+    """The matplotlib figure: one panel per reward type, sorted by name; in a panel, a mean and band per
+    variant (``variant_labels``)."""
     plt = _pyplot()
-    groups: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
+    groups: dict[str, list[Path]] = {}
     for run_dir in run_dirs:
-        groups.setdefault(reward_type(run_dir), []).append(reward_curve(run_dir))
+        groups.setdefault(reward_type(run_dir), []).append(run_dir)
     names = sorted(groups)
     fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 3.5), squeeze=False, sharey=True)
     for ax, name in zip(axes[0], names, strict=True):
-        grid, mean, low, high = band(groups[name])
-        ax.plot(grid, mean, label=f"mean of {len(groups[name])} seed(s)")
-        ax.fill_between(grid, low, high, alpha=0.3, label="min-max")
+        labels = variant_labels([run_config(metrics_files(run_dir)[0]) for run_dir in groups[name]])
+        variants: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
+        for run_dir, label in zip(groups[name], labels, strict=True):
+            variants.setdefault(label, []).append(reward_curve(run_dir))
+        for i, (label, curves) in enumerate(sorted(variants.items())):
+            grid, mean, low, high = band(curves)
+            seeds = f"mean of {len(curves)} seed(s)"
+            (line,) = ax.plot(grid, mean, label=f"{label}\n{seeds}" if label else seeds)
+            ax.fill_between(grid, low, high, alpha=0.3, color=line.get_color(), label=None if i else "min-max")
         ax.set_title(name.upper())
         ax.set_xlabel("env steps")
         ax.grid(alpha=0.3)
-        ax.legend(loc="lower right")
+        ax.legend(loc="lower right" if len(variants) == 1 else "upper left", fontsize=10 if len(variants) == 1 else 6)
     axes[0][0].set_ylabel("mean episode reward")
     fig.tight_layout()
     return fig

@@ -21,15 +21,17 @@ from handover.report import (
     reward_curve,
     reward_figure,
     reward_type,
+    variant_labels,
 )
 
 REPO_DIR = Path(__file__).resolve().parents[2]
 
 
-def write_run(run_dir: Path, distance: str, seed: int, iterations: int = 20, evaluated=()) -> None:
+def write_run(run_dir: Path, distance: str, seed: int, iterations: int = 20, evaluated=(), config_extra="") -> None:
     """Metrics of a run; ``evaluated`` objects get an ``Eval`` row every 5 iterations (its checkpoints'), total
-    success ``it / 100`` (an indetermination fraction beside it, which the curves leave out)."""
-    config = f"seed: {seed}\nreward:\n  distance: {distance}\n"
+    success ``it / 100`` (an indetermination fraction beside it, which the curves leave out). ``config_extra``:
+    YAML lines appended to its config (top-level keys other than ``seed`` and ``reward``)."""
+    config = f"seed: {seed}\nreward:\n  distance: {distance}\n{config_extra}"
     with McapMetricsWriter(run_dir, env_steps_per_iteration=64, run_config=config) as writer:
         for it in range(iterations):
             scalars = {"Loss/surrogate": 0.1}
@@ -64,6 +66,35 @@ def test_one_panel_per_reward_type(runs):
     fig = reward_figure(runs)
     assert [ax.get_title() for ax in fig.axes] == ["DQ", "EULER"]
     assert len(fig.axes[0].collections) == 1  # the band
+
+
+def test_variant_labels_name_what_differs_but_bookkeeping():
+    configs = [{"seed": 0, "resume": None, "task": {"bank_size": 8}},
+               {"seed": 1, "resume": "/r", "task": {"bank_size": 8}}]
+    assert variant_labels(configs) == ["", ""]
+    configs[1]["task"]["bank_size"] = 16
+    assert variant_labels(configs) == ["task.bank_size=8", "task.bank_size=16"]
+    configs[1]["seed"], configs[1]["task"]["episode_length"] = 0, 50  # a setting only one config has
+    assert variant_labels(configs) == ["task.bank_size=8\ntask.episode_length=None",
+                                       "task.bank_size=16\ntask.episode_length=50"]
+
+
+def test_runs_differing_in_more_than_bookkeeping_are_not_pooled_as_seeds(tmp_path):
+    # seeds 0 and 1 of one experiment, and a run that also counts successes as timeouts (and was resumed)
+    dirs = [tmp_path / name for name in ("dq0", "dq1", "dq_counted")]
+    settings = zip(dirs, (0, 1, 2), ("false", "false", "true"), ("null", "/a", "/b"), strict=True)
+    for run_dir, seed, counted, resume in settings:
+        extra = f"task:\n  success_counts_as_timeout: {counted}\nresume: {resume}\n"
+        write_run(run_dir, "dq", seed, config_extra=extra)
+    (dq,) = reward_figure(dirs).axes
+    assert sorted(line.get_label() for line in dq.get_lines()) == [
+        "task.success_counts_as_timeout=False\nmean of 2 seed(s)",
+        "task.success_counts_as_timeout=True\nmean of 1 seed(s)"]  # fmt: skip
+    assert len(dq.collections) == 2  # a band per variant
+    pooled, counted_curve = sorted(dq.get_lines(), key=lambda line: line.get_label())
+    steps = pooled.get_xdata()  # reward it + seed at env steps (it + 1) * 64
+    np.testing.assert_allclose(pooled.get_ydata(), steps / 64 - 1 + 0.5)
+    np.testing.assert_allclose(counted_curve.get_ydata(), counted_curve.get_xdata() / 64 - 1 + 2)
 
 
 def test_held_out_curves_per_object(tmp_path):

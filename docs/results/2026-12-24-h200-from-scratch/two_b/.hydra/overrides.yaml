@@ -1,0 +1,11 @@
+- object=prism
+- save_interval=25
+- git_diff=false
+- time_budget_s=520
+- num_envs=8192
+- save_interval=50
+- eval.episodes=1024
+- seed=0
+- reward.manipulation_needs_hold=true
+- task.success_counts_as_timeout=true
+- resume=/tmp/runs/two_b
