@@ -55,12 +55,13 @@ def run_config(mcap_path: Path) -> dict:
     return (yaml.safe_load(config) or {}) if config else {}
 
 
-def reward_type(run_dir: Path) -> str:
-    """The run's ``reward.distance`` (dq, euler, matrix) from its metrics file's ``config`` record."""
-    return _reward_of(run_config(metrics_files(run_dir)[0]))
+def training_config(run_dir: Path) -> dict:
+    """The resolved config of a training run, from its (first) metrics file."""
+    return run_config(metrics_files(run_dir)[0])
 
 
-def _reward_of(config: dict) -> str:
+def reward_type(config: dict) -> str:
+    """The config's ``reward.distance`` (dq, euler, matrix)."""
     return str(config.get("reward", {}).get("distance", "unknown"))
 
 
@@ -122,13 +123,14 @@ def reward_figure(run_dirs: list[Path]):
     """The matplotlib figure: one panel per reward type, sorted by name; in a panel, a mean and band per
     variant (``variant_labels``)."""
     plt = _pyplot()
+    configs = {run_dir: training_config(run_dir) for run_dir in run_dirs}
     groups: dict[str, list[Path]] = {}
-    for run_dir in run_dirs:
-        groups.setdefault(reward_type(run_dir), []).append(run_dir)
+    for run_dir, config in configs.items():
+        groups.setdefault(reward_type(config), []).append(run_dir)
     names = sorted(groups)
     fig, axes = plt.subplots(1, len(names), figsize=(4.5 * len(names), 3.5), squeeze=False, sharey=True)
     for ax, name in zip(axes[0], names, strict=True):
-        labels = variant_labels([run_config(metrics_files(run_dir)[0]) for run_dir in groups[name]])
+        labels = variant_labels([configs[run_dir] for run_dir in groups[name]])
         variants: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
         for run_dir, label in zip(groups[name], labels, strict=True):
             variants.setdefault(label, []).append(reward_curve(run_dir))
@@ -262,7 +264,7 @@ def distance_figure(eval_files: list[Path], episodes: str = "successful"):
     plt = _pyplot()
     groups: dict[str, list[np.ndarray]] = {}
     for path in eval_files:
-        groups.setdefault(_reward_of(run_config(path)), []).extend(approach_series(path, episodes))
+        groups.setdefault(reward_type(run_config(path)), []).extend(approach_series(path, episodes))
     reductions = {name: {"episodes": 0} for name, series in groups.items() if not series}
     names = sorted(name for name, series in groups.items() if series)
     if not names:

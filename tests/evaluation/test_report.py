@@ -21,6 +21,7 @@ from handover.report import (
     reward_curve,
     reward_figure,
     reward_type,
+    training_config,
     variant_labels,
 )
 
@@ -52,7 +53,7 @@ def runs(tmp_path) -> list[Path]:
 
 
 def test_curves_and_band(runs):
-    assert [reward_type(r) for r in runs] == ["dq", "dq", "euler"]
+    assert [reward_type(training_config(r)) for r in runs] == ["dq", "dq", "euler"]
     steps, reward = reward_curve(runs[1])
     np.testing.assert_array_equal(steps, (np.arange(2, 20) + 1) * 64)
     np.testing.assert_array_equal(reward, np.arange(2, 20) + 1)
