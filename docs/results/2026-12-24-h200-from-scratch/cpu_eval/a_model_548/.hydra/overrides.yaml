@@ -1,0 +1,3 @@
+- sim=cpu
+- checkpoint=docs/results/2026-12-24-h200-from-scratch/two_a/model_548.pt
+- episodes=96

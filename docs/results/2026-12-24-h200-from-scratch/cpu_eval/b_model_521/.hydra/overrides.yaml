@@ -1,0 +1,5 @@
+- sim=cpu
+- checkpoint=docs/results/2026-12-24-h200-from-scratch/two_b/model_521.pt
+- episodes=96
+- reward.manipulation_needs_hold=true
+- task.success_counts_as_timeout=true
