@@ -1,0 +1,3 @@
+- policy=scripted
+- sim=cpu
+- episodes=96

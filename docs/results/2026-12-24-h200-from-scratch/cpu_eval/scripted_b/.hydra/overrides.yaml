@@ -1,0 +1,5 @@
+- policy=scripted
+- sim=cpu
+- episodes=96
+- reward.manipulation_needs_hold=true
+- task.success_counts_as_timeout=true
