@@ -36,7 +36,7 @@ import yaml
 
 from handover.evaluate import write_new
 from handover.evaluation import DISTANCE_PARTS
-from handover.logging import metrics_files, read_metadata, read_metrics, read_tables
+from handover.logging import flatten, metrics_files, read_metadata, read_metrics, read_tables
 
 GRID_POINTS = 200
 APPROACH_EPISODES = {"successful": ("success", "indetermination"), "grasped": None}
@@ -99,21 +99,10 @@ RUN_BOOKKEEPING = ("seed", "resume", "max_iterations", "time_budget_s", "save_in
 seeds of one experiment."""
 
 
-def flat_config(config: dict, prefix: str = "") -> dict[str, object]:
-    """``config`` as ``{"dotted.key": value}`` (lists are values)."""
-    flat = {}
-    for key, value in config.items():
-        if isinstance(value, dict):
-            flat |= flat_config(value, f"{prefix}{key}.")
-        else:
-            flat[f"{prefix}{key}"] = value
-    return flat
-
-
 def variant_labels(configs: list[dict]) -> list[str]:
     """Per config, the settings in which the configs differ (a ``key=value`` line each, bookkeeping left out); ""
     for each when they agree but for bookkeeping, as seeds of one experiment do."""
-    flats = [{k: v for k, v in flat_config(c).items() if k.split(".")[0] not in RUN_BOOKKEEPING} for c in configs]
+    flats = [{k: v for k, v in flatten(c, ".").items() if k.split(".")[0] not in RUN_BOOKKEEPING} for c in configs]
     keys = sorted({key for flat in flats for key in flat})
     differing = [key for key in keys if len({repr(flat.get(key)) for flat in flats}) > 1]
     return ["\n".join(f"{key}={flat.get(key)}" for key in differing) for flat in flats]
