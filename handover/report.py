@@ -56,8 +56,9 @@ def run_config(mcap_path: Path) -> dict:
 
 
 def training_config(run_dir: Path) -> dict:
-    """The resolved config of a training run, from its (first) metrics file."""
-    return run_config(metrics_files(run_dir)[0])
+    """The resolved config of a training run, from its first metrics file ({} if it has none)."""
+    files = metrics_files(run_dir)
+    return run_config(files[0]) if files else {}
 
 
 def reward_type(config: dict) -> str:

@@ -47,11 +47,9 @@ COLUMNS = ("Succ.", "Ind.", "Total Succ.", "Fail")
 
 def load_run(run_dir: Path) -> DictConfig:
     """The resolved training config of ``run_dir`` (the ``config`` record of its first metrics file)."""
-    from handover.logging import metrics_files
-    from handover.report import run_config
+    from handover.report import training_config
 
-    files = metrics_files(run_dir) if run_dir.is_dir() else []
-    config = run_config(files[0]) if files else {}
+    config = training_config(run_dir)
     if not all(group in config for group in RUN_GROUPS):
         raise ValueError(f"{run_dir}: not a training run dir (no metrics*.mcap with a config holding "
                          f"{', '.join(RUN_GROUPS)})")  # fmt: skip
