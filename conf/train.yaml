@@ -31,6 +31,8 @@ expert:               # the scripted receiver beside PPO (handover/runner/expert
   coef: 0.0           # weight of its actions' negative log-likelihood under the actor, added to PPO's loss; 0: plain PPO
   decay: 1.0          # the weight's factor per iteration (DAPG's lambda_1), in (0, 1]
 fixed_actor_normalizer: false  # true: the actor's observation normaliser keeps the statistics it starts with (a warm start's)
+warm_start_action_std: null    # the action std PPO starts with from a warm start (resume=<imitation.pt>); null: the one
+                               # saved with it (handover.imitate's init_std). A resumed run keeps the std it has learnt.
 device: null          # torch device of the policy; null = the env's device
 git_diff: true        # store the uncommitted changes of the checkout and of RSL-RL's repo, if it has one (git/<repo>.diff,
                       # attached to metrics.mcap); false: none (a copy whose git history is not the code's: docs/results/go.sh)

@@ -81,7 +81,8 @@ def train(cfg: DictConfig) -> None:
     with process_group(rank, device):
         runner = HandoverRunner(env, train_cfg, run_dir if rank.is_main else None, device, deadline=deadline,
                                 critic_warmup_iterations=cfg.critic_warmup_iterations,
-                                fixed_actor_normalizer=cfg.fixed_actor_normalizer, evaluator=evaluator)  # fmt: skip
+                                fixed_actor_normalizer=cfg.fixed_actor_normalizer,
+                                warm_start_action_std=cfg.warm_start_action_std, evaluator=evaluator)  # fmt: skip
         # RSL-RL's code state: the uncommitted changes of each listed repository (its own, if it is installed
         # inside one, and this checkout), in git/ and metrics.mcap.
         if cfg.git_diff:

@@ -6,6 +6,7 @@ import contextlib
 import datetime
 import io
 import logging
+import math
 import os
 import statistics
 import time
@@ -138,6 +139,9 @@ class HandoverRunner(OnPolicyRunner):
             :mod:`handover.imitate`, whose critic is rough.
         fixed_actor_normalizer: Keep the actor's observation normaliser at the statistics it starts
             with for the whole run (a warm start's: the states the imitation was fitted on).
+        warm_start_action_std: The action std the actor gets when :meth:`load` reads a warm start (a checkpoint
+            saved before any iteration: :mod:`handover.imitate`'s), instead of the one saved with it; None: that
+            one. A checkpoint of a run that has learned keeps its own, so resuming with the same settings goes on.
         restore_env_state: Whether :meth:`load` gives the env the checkpoint's env state (the curriculum
             level): for resuming training, not for acting with the policy.
         evaluator: Called with the actor's mean (observations -> actions) before each checkpoint is written; its
@@ -155,6 +159,7 @@ class HandoverRunner(OnPolicyRunner):
         deadline: float | None = None,
         critic_warmup_iterations: int = 0,
         fixed_actor_normalizer: bool = False,
+        warm_start_action_std: float | None = None,
         restore_env_state: bool = True,
         evaluator: Callable[[Callable], dict[str, float]] | None = None,
     ) -> None:
@@ -162,10 +167,16 @@ class HandoverRunner(OnPolicyRunner):
             raise ValueError(f"critic_warmup_iterations={critic_warmup_iterations} must be >= 0")
         if not isinstance(fixed_actor_normalizer, bool):
             raise ValueError(f"fixed_actor_normalizer={fixed_actor_normalizer!r}: must be true or false")
+        if warm_start_action_std is not None and not (
+            isinstance(warm_start_action_std, (int, float)) and not isinstance(warm_start_action_std, bool)
+            and warm_start_action_std > 0
+        ):
+            raise ValueError(f"warm_start_action_std={warm_start_action_std!r}: must be a positive number or null")
         log_dir = None if log_dir is None else str(log_dir)
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
         self.critic_warmup_iterations = critic_warmup_iterations
         self.fixed_actor_normalizer = fixed_actor_normalizer
+        self.warm_start_action_std = warm_start_action_std
         self.restore_env_state = restore_env_state
         self.evaluator = evaluator
         self.iteration_callbacks.append(self._end_critic_warmup)
@@ -306,11 +317,23 @@ class HandoverRunner(OnPolicyRunner):
             logger_cfg["resumed_env_steps"] = infos.get(
                 "env_steps", (loaded["iter"] + 1) * logger_cfg["env_steps_per_iteration"]
             )
+        if loaded["iter"] is None and self.warm_start_action_std is not None:
+            self._set_action_std(self.warm_start_action_std)
         if "rng" in infos and self.gpu_global_rank == 0:
             set_rng_state(infos["rng"])
         if self.restore_env_state and "env" in infos and hasattr(self.env, "load_state_dict"):
             self.env.load_state_dict(infos["env"])
         return infos
+
+    def _set_action_std(self, std: float) -> None:
+        """Give the actor's Gaussian the action std ``std`` in every action dimension, in its own parameterisation."""
+        distribution = self.alg.get_policy().distribution
+        with torch.no_grad():
+            if distribution.std_type == "scalar":
+                distribution.std_param.fill_(std)
+            else:  # "log", the only other one RSL-RL has
+                distribution.log_std_param.fill_(math.log(std))
+        log.info("warm start: action std %g", std)
 
 
 def acting_runner(agent_cfg: Any, env: VecEnv, device: str) -> HandoverRunner:

@@ -110,12 +110,54 @@ def test_checkpoint_without_an_env_step_count_assumes_the_same_world_count(train
     assert (runner.cfg["logger"]["resumed_iteration"], runner.cfg["logger"]["resumed_env_steps"]) == (1, 32)
 
 
-def _tiny_runner(tmp_path, *overrides: str) -> HandoverRunner:
+def _tiny_runner(tmp_path, *overrides: str, **runner_options) -> HandoverRunner:
     cfg = compose_train(*TINY, *overrides)
     settle_sim(cfg)
     env = fake_env.make_env(cfg)
     train_cfg = runner_config(cfg, env_steps_per_iteration=16, metrics_file="metrics.mcap")
-    return HandoverRunner(env, train_cfg, tmp_path, "cpu")
+    return HandoverRunner(env, train_cfg, tmp_path, "cpu", **runner_options)
+
+
+def _action_std(runner: HandoverRunner) -> torch.Tensor:
+    distribution = runner.alg.get_policy().distribution
+    if distribution.std_type == "scalar":
+        return distribution.std_param.detach()
+    return distribution.log_std_param.detach().exp()
+
+
+@pytest.mark.parametrize("std_type", ["scalar", "log"])
+def test_a_warm_start_begins_with_the_configured_action_std(std_type, tmp_path):
+    """``warm_start_action_std`` replaces the std a checkpoint saved before any iteration holds (either
+    parameterisation) and leaves the rest of the actor as saved."""
+    parameterisation = f"agent.actor.distribution_cfg.std_type={std_type}"
+    imitation = _tiny_runner(tmp_path / "imitation", parameterisation)
+    imitation.save(str(tmp_path / "warm.pt"))  # no iteration yet, as handover.imitate writes it
+    saved = read_checkpoint(tmp_path / "warm.pt")
+    assert saved["iter"] is None
+
+    runner = _tiny_runner(tmp_path / "ppo", parameterisation, warm_start_action_std=0.02)
+    runner.load(str(tmp_path / "warm.pt"))
+    actions = runner.env.num_actions
+    torch.testing.assert_close(_action_std(runner), torch.full((actions,), 0.02))
+    assert not torch.allclose(_action_std(imitation), _action_std(runner))
+    loaded = runner.alg.get_policy().state_dict()
+    assert same_state(saved["actor_state_dict"], loaded, "mlp") and same_state(saved["actor_state_dict"], loaded,
+                                                                               "obs_normalizer")  # fmt: skip
+
+
+def test_a_resumed_run_keeps_the_action_std_it_has_learnt(trained_run, tmp_path):
+    """A checkpoint of a run that has learned keeps its std: a resume with the warm start's settings goes on."""
+    run_dir, _ = trained_run
+    runner = _tiny_runner(tmp_path, warm_start_action_std=0.02)
+    runner.load(str(run_dir / "model_2.pt"))
+    learnt = read_checkpoint(run_dir / "model_2.pt")["actor_state_dict"]["distribution.std_param"]
+    torch.testing.assert_close(_action_std(runner), learnt, rtol=0, atol=0)
+
+
+@pytest.mark.parametrize("bad", [0.0, -0.1, "wide", True])
+def test_a_bad_warm_start_action_std_is_refused(bad, tmp_path):
+    with pytest.raises(ValueError, match=f"warm_start_action_std={bad!r}: must be a positive number or null"):
+        _tiny_runner(tmp_path, warm_start_action_std=bad)
 
 
 def test_load_restores_optimiser_iteration_and_rng(trained_run, tmp_path):
