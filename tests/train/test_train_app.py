@@ -141,8 +141,8 @@ def test_a_warm_start_begins_with_the_configured_action_std(std_type, tmp_path):
     torch.testing.assert_close(_action_std(runner), torch.full((actions,), 0.02))
     assert not torch.allclose(_action_std(imitation), _action_std(runner))
     loaded = runner.alg.get_policy().state_dict()
-    assert same_state(saved["actor_state_dict"], loaded, "mlp") and same_state(saved["actor_state_dict"], loaded,
-                                                                               "obs_normalizer")  # fmt: skip
+    assert same_state(saved["actor_state_dict"], loaded, "mlp")
+    assert same_state(saved["actor_state_dict"], loaded, "obs_normalizer")
 
 
 def test_a_resumed_run_keeps_the_action_std_it_has_learnt(trained_run, tmp_path):
