@@ -1,0 +1,13 @@
+- num_envs=8192
+- time_budget_s=440
+- save_interval=25
+- git_diff=false
+- resume=docs/results/2026-12-22b-cpu-per-object/imit_po/imitation.pt
+- fixed_actor_normalizer=true
+- critic_warmup_iterations=10
+- agent.algorithm.learning_rate=1e-4
+- experiment=four_objects
+- num_envs=2048
+- save_interval=25
+- eval.episodes=1024
+- expert.coef=0
