@@ -38,6 +38,9 @@ log = logging.getLogger(__name__)
 EVAL_TAG = "Eval"
 """Tag prefix (metrics channel) of the evaluations of the checkpoints (``evaluator``)."""
 
+VALUE_FIT_TAG = "Value"
+"""Metrics channel of how well the critic's values fit each rollout's return targets (:func:`explained_variance`)."""
+
 SUCCESS_LOG_KEY = "/episode/success"
 """The env's ``extras["log"]`` key shown as "success" in the progress line (success rate of ended episodes)."""
 
@@ -49,6 +52,15 @@ ENV_STEP_COUNT_KEYS = ("env_steps_per_iteration", "resumed_iteration", "resumed_
 def env_steps_at(train_cfg: dict, iteration: int) -> int:
     """Env steps collected by the end of ``iteration``, counted as the metrics writer counts them."""
     return env_steps_by(iteration, **{key: train_cfg["logger"][key] for key in ENV_STEP_COUNT_KEYS})
+
+
+def explained_variance(values: torch.Tensor, returns: torch.Tensor) -> float:
+    """``1 - Var(returns - values) / Var(returns)`` over a rollout, in float64: the share of the return targets'
+    variance that the critic's values account for (1: all of it, 0: no more than their mean, below 0: less).
+    A constant offset does not count against it. NaN when the returns do not vary."""
+    returns, values = returns.double(), values.double()
+    spread = returns.var()
+    return float(1 - (returns - values).var() / spread) if spread > 0 else math.nan
 
 
 class TimeBudgetExhausted(Exception):
@@ -179,7 +191,7 @@ class HandoverRunner(OnPolicyRunner):
         self.warm_start_action_std = warm_start_action_std
         self.restore_env_state = restore_env_state
         self.evaluator = evaluator
-        self.iteration_callbacks.append(self._end_critic_warmup)
+        self.iteration_callbacks.extend((self._end_critic_warmup, self._log_value_fit))
         self._schedule_after_warmup = self.alg.schedule
         self.logger = ProgressLogger(
             deadline=deadline,
@@ -244,6 +256,14 @@ class HandoverRunner(OnPolicyRunner):
         if it == self.critic_warmup_iterations - 1:
             self._hold_actor(False)
             log.info("critic warm-up done after iteration %d: the actor learns from the next one", it)
+
+    def _log_value_fit(self, runner: OnPolicyRunner, it: int, loss_dict: dict, stats_dict: dict) -> None:
+        """Log the explained variance of the rollout's return targets by the values the critic gave them while
+        collecting (before this update: as Stable-Baselines3 and CleanRL log it), and the targets' std, the scale
+        of ``Loss/value``. The update leaves both in the storage until the next rollout writes over them."""
+        storage = self.alg.storage
+        stats_dict[f"{VALUE_FIT_TAG}/explained_variance"] = explained_variance(storage.values, storage.returns)
+        stats_dict[f"{VALUE_FIT_TAG}/return_std"] = float(storage.returns.double().std())
 
     def save(self, path: str, infos: dict | None = None) -> None:
         """Write the checkpoint with the RNG states in ``infos["rng"]``, the env steps collected in

@@ -57,6 +57,9 @@ def test_run_dir_holds_config_log_metrics_and_checkpoints(trained_run):
     for channel in METRIC_CHANNELS:
         assert_iterations(metrics[channel], [0, 1, 2])
     assert {"reward/distance", "episode/success"} <= set(metrics["Episode"])
+    value_fit = metrics["Value"]
+    assert np.all(np.isfinite(value_fit["explained_variance"])) and np.all(value_fit["explained_variance"] <= 1)
+    assert np.all(value_fit["return_std"] > 0), "the fake env's returns vary"
     assert "seed: 0\n" in read_metadata(run_dir / "metrics.mcap")["config"]["yaml"]
 
 
@@ -214,6 +217,19 @@ def test_critic_warmup_holds_the_actor_and_the_learning_rate(tmp_path):
     assert rates[:2].tolist() == pytest.approx([configured, configured])
     assert rates[2] != pytest.approx(configured), "the adaptive schedule moves the rate again"
     assert "critic warm-up done after iteration 1" in (run_dir / "train.log").read_text(), result.stderr[-2000:]
+
+
+def test_value_fit_is_logged_from_the_rollout(tmp_path):
+    """The last iteration's ``Value`` metrics are those of the rollout the storage still holds: its return targets
+    and the values the critic gave them while collecting, against a float64 NumPy reference."""
+    runner = _tiny_runner(tmp_path)
+    runner.learn(2)
+    returns = runner.alg.storage.returns.numpy().astype(np.float64)
+    values = runner.alg.storage.values.numpy().astype(np.float64)
+    value_fit = read_metrics(tmp_path)["Value"]
+    expected = 1 - np.var(returns - values) / np.var(returns)
+    assert value_fit["explained_variance"][-1] == pytest.approx(expected, rel=1e-5)
+    assert value_fit["return_std"][-1] == pytest.approx(returns.std(ddof=1), rel=1e-5)
 
 
 def test_fixed_actor_normalizer_keeps_the_statistics_it_starts_with(trained_run, tmp_path):
