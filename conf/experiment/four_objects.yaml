@@ -19,6 +19,6 @@ expert:
   decay: 0.98
 task:
   grasp_end_inset: 0.05             # the grasp frame 5 cm inside each object's end (docs/deviations.md)
-  success_counts_as_timeout: true
+  success_counts_as_timeout: true   # a success bootstraps from its own value: docs/training.md
 reward:
   manipulation_needs_hold: true

@@ -258,12 +258,14 @@ class HandoverRunner(OnPolicyRunner):
             log.info("critic warm-up done after iteration %d: the actor learns from the next one", it)
 
     def _log_value_fit(self, runner: OnPolicyRunner, it: int, loss_dict: dict, stats_dict: dict) -> None:
-        """Log the explained variance of the rollout's return targets by the values the critic gave them while
-        collecting (before this update: as Stable-Baselines3 and CleanRL log it), and the targets' std, the scale
-        of ``Loss/value``. The update leaves both in the storage until the next rollout writes over them."""
-        storage = self.alg.storage
-        stats_dict[f"{VALUE_FIT_TAG}/explained_variance"] = explained_variance(storage.values, storage.returns)
-        stats_dict[f"{VALUE_FIT_TAG}/return_std"] = float(storage.returns.double().std())
+        """Log how well the values the critic gave the rollout's states while collecting (before this update, as
+        Stable-Baselines3 and CleanRL log it) fit their return targets: the explained variance, the mean error
+        (returns - values, which the explained variance ignores) and the targets' std, the scale of both and of
+        ``Loss/value``. The update leaves values and targets in the storage until the next rollout."""
+        returns, values = self.alg.storage.returns.double(), self.alg.storage.values.double()
+        stats_dict[f"{VALUE_FIT_TAG}/explained_variance"] = explained_variance(values, returns)
+        stats_dict[f"{VALUE_FIT_TAG}/mean_error"] = float((returns - values).mean())
+        stats_dict[f"{VALUE_FIT_TAG}/return_std"] = float(returns.std())
 
     def save(self, path: str, infos: dict | None = None) -> None:
         """Write the checkpoint with the RNG states in ``infos["rng"]``, the env steps collected in

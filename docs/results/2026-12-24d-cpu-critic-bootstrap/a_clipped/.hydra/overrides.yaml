@@ -1,0 +1,10 @@
+- experiment=four_objects
+- sim=cpu
+- num_envs=16
+- max_iterations=40
+- critic_warmup_iterations=40
+- save_interval=1000
+- warm_start_action_std=0.02
+- expert.coef=0
+- git_diff=false
+- resume=docs/results/2026-12-22b-cpu-per-object/imit_po/imitation.pt
