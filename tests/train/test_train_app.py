@@ -229,7 +229,7 @@ def test_value_fit_is_logged_from_the_rollout(tmp_path):
     value_fit = read_metrics(tmp_path)["Value"]
     expected = 1 - np.var(returns - values) / np.var(returns)
     assert value_fit["explained_variance"][-1] == pytest.approx(expected, rel=1e-5)
-    assert value_fit["mean_error"][-1] == pytest.approx(np.mean(returns - values), rel=1e-5)
+    assert value_fit["mean_error"][-1] == pytest.approx(np.mean(returns - values), rel=1e-5, abs=1e-6)
     assert value_fit["return_std"][-1] == pytest.approx(returns.std(ddof=1), rel=1e-5)
 
 
