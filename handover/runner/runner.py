@@ -41,6 +41,9 @@ EVAL_TAG = "Eval"
 VALUE_FIT_TAG = "Value"
 """Metrics channel of how well the critic's values fit each rollout's return targets (:func:`explained_variance`)."""
 
+POLICY_UPDATE_TAG = "Update"
+"""Metrics channel of what each update did to the actor on the rollout it learned from (:func:`policy_update_stats`)."""
+
 SUCCESS_LOG_KEY = "/episode/success"
 """The env's ``extras["log"]`` key shown as "success" in the progress line (success rate of ended episodes)."""
 
@@ -61,6 +64,33 @@ def explained_variance(values: torch.Tensor, returns: torch.Tensor) -> float:
     returns, values = returns.double(), values.double()
     spread = returns.var()
     return float(1 - (returns - values).var() / spread) if spread > 0 else math.nan
+
+
+def policy_update_stats(
+    new_log_prob: torch.Tensor, old_log_prob: torch.Tensor, advantages: torch.Tensor, clip_param: float
+) -> dict[str, float]:
+    """What an update did to the actor on the rollout it learned from, in float64. With ``r = pi_new(a|s) /
+    pi_old(a|s)`` for each of the rollout's actions and ``A`` its advantage standardised over the rollout:
+
+    - ``surrogate_gain``: mean(A (r - 1)), the rise of the unclipped objective (> 0: towards the advantages).
+    - ``clipped_surrogate_gain``: mean(min(A r, A clip(r, 1 - clip_param, 1 + clip_param)) - A), the rise of
+      the clipped objective PPO maximises. It is below ``surrogate_gain`` by what the clip takes from ratios
+      outside its range, so a policy that only moves at random loses here and not above.
+    - ``clip_fraction``: the share of actions with |r - 1| > clip_param (CleanRL's ``clipfrac``).
+    - ``approx_kl``: mean((r - 1) - log r), an unbiased, never negative estimate of KL(pi_old || pi_new)
+      (Schulman's k3, CleanRL's ``approx_kl``).
+    """
+    log_ratio = new_log_prob.double().flatten() - old_log_prob.double().flatten()
+    ratio = log_ratio.exp()
+    adv = advantages.double().flatten()
+    adv = (adv - adv.mean()) / adv.std() if adv.numel() > 1 and adv.std() > 0 else adv - adv.mean()
+    clipped = torch.minimum(adv * ratio, adv * ratio.clamp(1 - clip_param, 1 + clip_param))
+    return {
+        "surrogate_gain": float((adv * (ratio - 1)).mean()),
+        "clipped_surrogate_gain": float((clipped - adv).mean()),
+        "clip_fraction": float(((ratio - 1).abs() > clip_param).double().mean()),
+        "approx_kl": float((ratio - 1 - log_ratio).mean()),
+    }
 
 
 class TimeBudgetExhausted(Exception):
@@ -192,6 +222,8 @@ class HandoverRunner(OnPolicyRunner):
         self.restore_env_state = restore_env_state
         self.evaluator = evaluator
         self.iteration_callbacks.extend((self._end_critic_warmup, self._log_value_fit))
+        if not self.alg.actor.is_recurrent:  # a recurrent one would need the rollout's hidden states replayed
+            self.iteration_callbacks.append(self._log_policy_update)
         self._schedule_after_warmup = self.alg.schedule
         self.logger = ProgressLogger(
             deadline=deadline,
@@ -266,6 +298,18 @@ class HandoverRunner(OnPolicyRunner):
         stats_dict[f"{VALUE_FIT_TAG}/explained_variance"] = explained_variance(values, returns)
         stats_dict[f"{VALUE_FIT_TAG}/mean_error"] = float((returns - values).mean())
         stats_dict[f"{VALUE_FIT_TAG}/return_std"] = float(returns.std())
+
+    def _log_policy_update(self, runner: OnPolicyRunner, it: int, loss_dict: dict, stats_dict: dict) -> None:
+        """Log :func:`policy_update_stats` of this update on the whole rollout the storage still holds: the actor
+        after the update against the log-likelihoods its actions had while collecting (the observation
+        normaliser's drift included, as PPO's ratios have it). ``Loss/surrogate`` cannot tell this: it averages
+        mini-batches each taken at a different point of the update."""
+        storage, actor = self.alg.storage, self.alg.actor
+        with torch.no_grad():
+            actor(storage.observations.flatten(0, 1), stochastic_output=True)
+            new_log_prob = actor.get_output_log_prob(storage.actions.flatten(0, 1))
+        stats = policy_update_stats(new_log_prob, storage.actions_log_prob, storage.advantages, self.alg.clip_param)
+        stats_dict.update({f"{POLICY_UPDATE_TAG}/{name}": value for name, value in stats.items()})
 
     def save(self, path: str, infos: dict | None = None) -> None:
         """Write the checkpoint with the RNG states in ``infos["rng"]``, the env steps collected in

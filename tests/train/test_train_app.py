@@ -233,6 +233,25 @@ def test_value_fit_is_logged_from_the_rollout(tmp_path):
     assert value_fit["return_std"][-1] == pytest.approx(returns.std(ddof=1), rel=1e-5)
 
 
+def test_policy_update_is_logged_from_the_rollout(tmp_path):
+    """``Update`` metrics: nothing moves while the critic warms up (the actor held), then the actor's
+    log-likelihoods of the rollout's actions change, and the last iteration's metrics are the stored rollout's."""
+    runner = _tiny_runner(tmp_path, critic_warmup_iterations=1)
+    runner.learn(3)
+    update = read_metrics(tmp_path)["Update"]
+    assert update["approx_kl"][0] == pytest.approx(0, abs=1e-9) and update["clip_fraction"][0] == 0
+    assert all(kl > 1e-6 for kl in update["approx_kl"][1:])
+    storage, actor = runner.alg.storage, runner.alg.actor
+    with torch.no_grad():
+        actor(storage.observations.flatten(0, 1), stochastic_output=True)
+        log_ratio = (actor.get_output_log_prob(storage.actions.flatten(0, 1)).double().numpy()
+                     - storage.actions_log_prob.flatten().double().numpy())  # fmt: skip
+    advantages = storage.advantages.flatten().double().numpy()
+    advantages = (advantages - advantages.mean()) / advantages.std(ddof=1)
+    assert update["approx_kl"][-1] == pytest.approx(np.mean(np.expm1(log_ratio) - log_ratio), rel=1e-5)
+    assert update["surrogate_gain"][-1] == pytest.approx(np.mean(advantages * np.expm1(log_ratio)), rel=1e-5, abs=1e-9)
+
+
 def test_fixed_actor_normalizer_keeps_the_statistics_it_starts_with(trained_run, tmp_path):
     """``fixed_actor_normalizer=true`` on a resume: the actor's normaliser stays the checkpoint's while its
     weights learn; the critic's normaliser still updates."""
