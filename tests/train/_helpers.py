@@ -20,8 +20,8 @@ NUM_STEPS_PER_ENV = 4
 TINY = [FAKE_ENV, "sim=cpu", f"num_envs={NUM_ENVS}", f"agent.num_steps_per_env={NUM_STEPS_PER_ENV}"]
 """Overrides for the cheapest run: the fake env, 4 worlds on CPU, 4 steps per iteration."""
 RUNNER_CHANNELS = {"Loss", "Performance", "Model", "Optimizer", "Value", "Update"}
-"""Channels RSL-RL and the runner (``Value``, ``Update``) fill in every iteration, whatever the env (``Training`` needs a
-finished episode)."""
+"""Channels RSL-RL and the runner (``Value``, ``Update``) fill in every iteration, whatever the env (``Training``
+needs a finished episode)."""
 METRIC_CHANNELS = RUNNER_CHANNELS | {"Episode"}
 """Channels of every iteration with the fake env, which logs ``extras["log"]`` at every step."""
 

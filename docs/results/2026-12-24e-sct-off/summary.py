@@ -1,5 +1,6 @@
-"""The two runs side by side, beside the twenty-seventh session's run A (the same but for a success counted as a
-time-out): held-out evaluations, sampled rollouts, the critic's fit and what PPO's updates did.
+"""The two runs side by side, beside the twenty-seventh session's run A (std 0.02 with a success counted as a
+time-out and the clipped value loss): held-out evaluations, sampled rollouts, the critic's fit and what PPO's
+updates did.
 
 ``python docs/results/2026-12-24e-sct-off/summary.py > docs/results/2026-12-24e-sct-off/summary.md``
 """
@@ -14,7 +15,7 @@ HERE = Path(__file__).parent
 OBJECTS = ("prism", "short_prism", "cylinder", "short_cylinder")
 RUNS = {
     HERE / "ppo_a": "success ends the episode, unclipped value loss",
-    HERE / "ppo_b": "success ends the episode, clipped value loss",
+    HERE / "ppo_b": "the same, learning rate 1e-5 from the start",
     HERE.parent / "2026-12-24c-h200-action-std" / "ppo_a": "before: success as a time-out, clipped (24c ppo_a)",
 }
 # Iterations 0-9 train the critic only (critic_warmup_iterations=10) and few episodes end in them.
@@ -48,9 +49,8 @@ for run in RUNS:
     episodes = metrics[run]["Episode"]
     last = int(np.max(episodes["iteration"]))
     for o in OBJECTS:
-        cells = " | ".join(
-            f"{100 * span_mean(episodes, f'{o}/episode/success', lo, hi):.1f}" if lo <= last else "-" for lo, hi in SPANS
-        )
+        key = f"{o}/episode/success"
+        cells = " | ".join(f"{100 * span_mean(episodes, key, lo, hi):.1f}" if lo <= last else "-" for lo, hi in SPANS)
         print(f"| {name(run)} | {o} | {cells} |")
 
 print("\n## The critic: the rollout's return targets against the values it gave them (mean over iterations)\n")
@@ -82,9 +82,9 @@ for run in RUNS:
     std = np.asarray(m["Model"]["mean_policy_std"])
     if "Update" in m:
         update = {key: np.asarray(values)[10:] for key, values in m["Update"].items()}
-        gain = update["surrogate_gain"]
+        gain, clipped_gain = update["surrogate_gain"], update["clipped_surrogate_gain"]
         cells = (
-            f"{100 * (gain > 0).mean():.0f} % | {np.median(gain):.2e} | {np.median(update['clipped_surrogate_gain']):.2e} | "
+            f"{100 * (gain > 0).mean():.0f} % | {np.median(gain):.2e} | {np.median(clipped_gain):.2e} | "
             f"{np.median(update['clip_fraction']):.3f} | {np.median(update['approx_kl']):.2e}"
         )
     else:
