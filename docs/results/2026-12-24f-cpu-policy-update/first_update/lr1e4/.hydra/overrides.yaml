@@ -1,0 +1,11 @@
+- experiment=four_objects
+- sim=cpu
+- num_envs=16
+- max_iterations=11
+- save_interval=100
+- warm_start_action_std=0.02
+- expert.coef=0
+- git_diff=false
+- resume=/work/main/docs/results/2026-12-22b-cpu-per-object/imit_po/imitation.pt
+- task.success_counts_as_timeout=false
+- agent.algorithm.use_clipped_value_loss=false

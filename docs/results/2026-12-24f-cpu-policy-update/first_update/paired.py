@@ -1,0 +1,37 @@
+"""The first actor update's effect on the same 1,024 held-out episodes: episodes the imitation handed over and
+the updated actor did not ("lost"), and the reverse ("won"), with an exact two-sided McNemar test.
+
+``python docs/results/2026-12-24f-cpu-policy-update/first_update/paired.py > docs/results/2026-12-24f-cpu-policy-update/first_update/paired.md``
+"""
+
+import csv
+import math
+from pathlib import Path
+
+HERE = Path(__file__).parent
+TOTAL_SUCCESS = ("success", "indetermination")
+
+
+def handed_over(eval_dir: Path) -> dict[tuple[int, int], bool]:
+    with open(eval_dir / "outcomes.csv") as rows:  # eval.json's episode_records, only their outcomes
+        return {(int(r["world"]), int(r["episode"])): r["outcome"] in TOTAL_SUCCESS for r in csv.DictReader(rows)}
+
+
+def mcnemar_p(lost: int, won: int) -> float:
+    n, k = lost + won, min(lost, won)
+    return min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n) if n else 1.0
+
+
+print("| object | run (after iteration 10, the first actor update) | imitation | after | lost | won | McNemar p |")
+print("|---|---|---:|---:|---:|---:|---:|")
+for obj in ("cylinder", "short_cylinder"):
+    before = handed_over(HERE / f"ev_imit_{obj}")
+    for run, label in (("lr1e4", "learning rate 1e-4 (the recipe's)"), ("lr1e5", "learning rate 1e-5")):
+        after = handed_over(HERE / f"ev_{run}_{obj}")
+        lost = sum(before[k] and not after[k] for k in before)
+        won = sum(after[k] and not before[k] for k in before)
+        share = 100 / len(before)
+        print(
+            f"| {obj} | {label} | {share * sum(before.values()):.1f} % | {share * sum(after.values()):.1f} % | "
+            f"{lost} | {won} | {mcnemar_p(lost, won):.2g} |"
+        )
