@@ -1,7 +1,7 @@
 """The first actor update's effect on the same 1,024 held-out episodes: episodes the imitation handed over and
 the updated actor did not ("lost"), and the reverse ("won"), with an exact two-sided McNemar test.
 
-``python docs/results/2026-12-24f-cpu-policy-update/first_update/paired.py > docs/results/2026-12-24f-cpu-policy-update/first_update/paired.md``
+``cd docs/results/2026-12-24f-cpu-policy-update/first_update && python paired.py > paired.md``
 """
 
 import csv
