@@ -10,6 +10,12 @@ from pathlib import Path
 
 HERE = Path(__file__).parent
 TOTAL_SUCCESS = ("success", "indetermination")
+RUNS = {  # eval dir prefix: the run's set-up (all stopped after iteration 10, the first actor update)
+    "lr1e4": "std 0.02, no expert, a success ends the episode, unclipped; learning rate 1e-4 (the recipe's)",
+    "lr1e5": "the same, learning rate 1e-5",
+    "recipe_lr1e4": "the recipe (`experiment=four_objects`: std 0.05, the expert term, success as a time-out)",
+    "recipe_lr1e5": "the recipe, learning rate 1e-5",
+}
 
 
 def handed_over(eval_dir: Path) -> dict[tuple[int, int], bool]:
@@ -22,11 +28,13 @@ def mcnemar_p(lost: int, won: int) -> float:
     return min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n) if n else 1.0
 
 
-print("| object | run (after iteration 10, the first actor update) | imitation | after | lost | won | McNemar p |")
+print("| object | run | imitation | after | lost | won | McNemar p |")
 print("|---|---|---:|---:|---:|---:|---:|")
 for obj in ("cylinder", "short_cylinder"):
     before = handed_over(HERE / f"ev_imit_{obj}")
-    for run, label in (("lr1e4", "learning rate 1e-4 (the recipe's)"), ("lr1e5", "learning rate 1e-5")):
+    for run, label in RUNS.items():
+        if not (HERE / f"ev_{run}_{obj}").is_dir():
+            continue  # the recipe's runs were evaluated on the cylinder only
         after = handed_over(HERE / f"ev_{run}_{obj}")
         lost = sum(before[k] and not after[k] for k in before)
         won = sum(after[k] and not before[k] for k in before)
