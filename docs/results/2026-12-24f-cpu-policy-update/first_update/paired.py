@@ -15,6 +15,7 @@ RUNS = {  # eval dir prefix: the run's set-up (all stopped after iteration 10, t
     "lr1e5": "the same, learning rate 1e-5",
     "recipe_lr1e4": "the recipe (`experiment=four_objects`: std 0.05, the expert term, success as a time-out)",
     "recipe_lr1e5": "the recipe, learning rate 1e-5",
+    "recipe_noexpert": "the recipe without the expert term (`expert.coef=0`), learning rate 1e-4",
 }
 
 

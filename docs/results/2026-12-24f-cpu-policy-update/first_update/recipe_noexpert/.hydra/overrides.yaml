@@ -1,0 +1,8 @@
+- experiment=four_objects
+- sim=cpu
+- num_envs=16
+- max_iterations=11
+- save_interval=100
+- git_diff=false
+- resume=docs/results/2026-12-22b-cpu-per-object/imit_po/imitation.pt
+- expert.coef=0
