@@ -1,0 +1,51 @@
+"""The two runs' checkpoints on the same 1,024 held-out cylinder episodes as the imitation they started from:
+episodes the earlier actor handed over and the later did not ("lost"), the reverse ("won"), and an exact
+two-sided McNemar test.
+
+``cd docs/results/2026-12-24g-cpu-success-bonus && python paired.py > paired.md``
+"""
+
+import csv
+import math
+from pathlib import Path
+
+HERE = Path(__file__).parent
+IMITATION = HERE.parent / "2026-12-24f-cpu-policy-update" / "first_update" / "ev_imit_cylinder"
+TOTAL_SUCCESS = ("success", "indetermination")
+PAIRS = (  # (earlier, later): eval dirs
+    (IMITATION, HERE / "ev_b300_100_cylinder"),
+    (IMITATION, HERE / "ev_b300_199_cylinder"),
+    (IMITATION, HERE / "ev_b3000_100_cylinder"),
+    (IMITATION, HERE / "ev_b3000_199_cylinder"),
+    (HERE / "ev_b300_100_cylinder", HERE / "ev_b3000_100_cylinder"),
+    (HERE / "ev_b300_199_cylinder", HERE / "ev_b3000_199_cylinder"),
+)
+
+
+def handed_over(eval_dir: Path) -> dict[tuple[int, int], bool]:
+    with open(eval_dir / "outcomes.csv") as rows:  # eval.json's episode_records, only their outcomes
+        return {(int(r["world"]), int(r["episode"])): r["outcome"] in TOTAL_SUCCESS for r in csv.DictReader(rows)}
+
+
+def mcnemar_p(lost: int, won: int) -> float:
+    n, k = lost + won, min(lost, won)
+    return min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n) if n else 1.0
+
+
+def label(eval_dir: Path) -> str:
+    return "the imitation" if eval_dir == IMITATION else eval_dir.name.removeprefix("ev_").removesuffix("_cylinder")
+
+
+print("| earlier | later | earlier's total success | later's | lost | won | McNemar p |")
+print("|---|---|---:|---:|---:|---:|---:|")
+for earlier_dir, later_dir in PAIRS:
+    earlier, later = handed_over(earlier_dir), handed_over(later_dir)
+    if earlier.keys() != later.keys():
+        raise ValueError(f"{earlier_dir} and {later_dir} hold different episodes")
+    lost = sum(earlier[k] and not later[k] for k in earlier)
+    won = sum(later[k] and not earlier[k] for k in earlier)
+    share = 100 / len(earlier)
+    print(
+        f"| {label(earlier_dir)} | {label(later_dir)} | {share * sum(earlier.values()):.1f} % | "
+        f"{share * sum(later.values()):.1f} % | {lost} | {won} | {mcnemar_p(lost, won):.2g} |"
+    )
