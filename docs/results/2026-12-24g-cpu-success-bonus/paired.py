@@ -13,12 +13,15 @@ HERE = Path(__file__).parent
 IMITATION = HERE.parent / "2026-12-24f-cpu-policy-update" / "first_update" / "ev_imit_cylinder"
 TOTAL_SUCCESS = ("success", "indetermination")
 PAIRS = (  # (earlier, later): eval dirs
+    (IMITATION, HERE / "ev_b300_50_cylinder"),
     (IMITATION, HERE / "ev_b300_100_cylinder"),
     (IMITATION, HERE / "ev_b300_199_cylinder"),
     (IMITATION, HERE / "ev_b3000_100_cylinder"),
     (IMITATION, HERE / "ev_b3000_199_cylinder"),
     (HERE / "ev_b300_100_cylinder", HERE / "ev_b3000_100_cylinder"),
     (HERE / "ev_b300_199_cylinder", HERE / "ev_b3000_199_cylinder"),
+    (IMITATION, HERE / "ev_w64_b300_50_cylinder"),
+    (HERE / "ev_b300_50_cylinder", HERE / "ev_w64_b300_50_cylinder"),
 )
 
 

@@ -1,0 +1,12 @@
+- experiment=four_objects
+- sim=cpu
+- max_iterations=51
+- save_interval=50
+- expert.coef=0
+- git_diff=false
+- resume=docs/results/2026-12-22b-cpu-per-object/imit_po/imitation.pt
+- warm_start_action_std=0.02
+- task.success_counts_as_timeout=false
+- agent.algorithm.use_clipped_value_loss=false
+- agent.algorithm.learning_rate=1e-5
+- num_envs=64
