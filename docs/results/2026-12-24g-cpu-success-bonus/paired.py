@@ -1,17 +1,19 @@
-"""The two runs' checkpoints on the same 1,024 held-out cylinder episodes as the imitation they started from:
+"""The runs' checkpoints on the same 1,024 held-out cylinder episodes as the imitation they started from:
 episodes the earlier actor handed over and the later did not ("lost"), the reverse ("won"), and an exact
 two-sided McNemar test.
 
 ``cd docs/results/2026-12-24g-cpu-success-bonus && python paired.py > paired.md``
 """
 
-import csv
-import math
+import sys
 from pathlib import Path
 
 HERE = Path(__file__).parent
-IMITATION = HERE.parent / "2026-12-24f-cpu-policy-update" / "first_update" / "ev_imit_cylinder"
-TOTAL_SUCCESS = ("success", "indetermination")
+FIRST_UPDATE = HERE.parent / "2026-12-24f-cpu-policy-update" / "first_update"
+IMITATION = FIRST_UPDATE / "ev_imit_cylinder"
+sys.path.insert(0, str(FIRST_UPDATE))
+from paired import handed_over, mcnemar_p  # noqa: E402  (the twenty-eighth session's paired.py, found first)
+
 PAIRS = (  # (earlier, later): eval dirs
     (IMITATION, HERE / "ev_b300_50_cylinder"),
     (IMITATION, HERE / "ev_b300_100_cylinder"),
@@ -23,16 +25,6 @@ PAIRS = (  # (earlier, later): eval dirs
     (IMITATION, HERE / "ev_w64_b300_50_cylinder"),
     (HERE / "ev_b300_50_cylinder", HERE / "ev_w64_b300_50_cylinder"),
 )
-
-
-def handed_over(eval_dir: Path) -> dict[tuple[int, int], bool]:
-    with open(eval_dir / "outcomes.csv") as rows:  # eval.json's episode_records, only their outcomes
-        return {(int(r["world"]), int(r["episode"])): r["outcome"] in TOTAL_SUCCESS for r in csv.DictReader(rows)}
-
-
-def mcnemar_p(lost: int, won: int) -> float:
-    n, k = lost + won, min(lost, won)
-    return min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n) if n else 1.0
 
 
 def label(eval_dir: Path) -> str:

@@ -29,18 +29,23 @@ def mcnemar_p(lost: int, won: int) -> float:
     return min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n) if n else 1.0
 
 
-print("| object | run | imitation | after | lost | won | McNemar p |")
-print("|---|---|---:|---:|---:|---:|---:|")
-for obj in ("cylinder", "short_cylinder"):
-    before = handed_over(HERE / f"ev_imit_{obj}")
-    for run, label in RUNS.items():
-        if not (HERE / f"ev_{run}_{obj}").is_dir():
-            continue  # the recipe's runs were evaluated on the cylinder only
-        after = handed_over(HERE / f"ev_{run}_{obj}")
-        lost = sum(before[k] and not after[k] for k in before)
-        won = sum(after[k] and not before[k] for k in before)
-        share = 100 / len(before)
-        print(
-            f"| {obj} | {label} | {share * sum(before.values()):.1f} % | {share * sum(after.values()):.1f} % | "
-            f"{lost} | {won} | {mcnemar_p(lost, won):.2g} |"
-        )
+def main() -> None:
+    print("| object | run | imitation | after | lost | won | McNemar p |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    for obj in ("cylinder", "short_cylinder"):
+        before = handed_over(HERE / f"ev_imit_{obj}")
+        for run, label in RUNS.items():
+            if not (HERE / f"ev_{run}_{obj}").is_dir():
+                continue  # the recipe's runs were evaluated on the cylinder only
+            after = handed_over(HERE / f"ev_{run}_{obj}")
+            lost = sum(before[k] and not after[k] for k in before)
+            won = sum(after[k] and not before[k] for k in before)
+            share = 100 / len(before)
+            print(
+                f"| {obj} | {label} | {share * sum(before.values()):.1f} % | {share * sum(after.values()):.1f} % | "
+                f"{lost} | {won} | {mcnemar_p(lost, won):.2g} |"
+            )
+
+
+if __name__ == "__main__":  # the twenty-ninth session's paired.py imports the two helpers
+    main()
