@@ -12,7 +12,7 @@ HERE = Path(__file__).parent
 FIRST_UPDATE = HERE.parent / "2026-12-24f-cpu-policy-update" / "first_update"
 IMITATION = FIRST_UPDATE / "ev_imit_cylinder"
 sys.path.insert(0, str(FIRST_UPDATE))
-from paired import handed_over, mcnemar_p  # noqa: E402  (the twenty-eighth session's paired.py, found first)
+from paired import comparison_cells, handed_over  # noqa: E402  (the twenty-eighth session's paired.py, found first)
 
 PAIRS = (  # (earlier, later): eval dirs
     (IMITATION, HERE / "ev_b300_50_cylinder"),
@@ -37,10 +37,4 @@ for earlier_dir, later_dir in PAIRS:
     earlier, later = handed_over(earlier_dir), handed_over(later_dir)
     if earlier.keys() != later.keys():
         raise ValueError(f"{earlier_dir} and {later_dir} hold different episodes")
-    lost = sum(earlier[k] and not later[k] for k in earlier)
-    won = sum(later[k] and not earlier[k] for k in earlier)
-    share = 100 / len(earlier)
-    print(
-        f"| {label(earlier_dir)} | {label(later_dir)} | {share * sum(earlier.values()):.1f} % | "
-        f"{share * sum(later.values()):.1f} % | {lost} | {won} | {mcnemar_p(lost, won):.2g} |"
-    )
+    print(f"| {label(earlier_dir)} | {label(later_dir)} | {comparison_cells(earlier, later)} |")

@@ -29,6 +29,17 @@ def mcnemar_p(lost: int, won: int) -> float:
     return min(1.0, 2 * sum(math.comb(n, i) for i in range(k + 1)) / 2**n) if n else 1.0
 
 
+def comparison_cells(before: dict[tuple[int, int], bool], after: dict[tuple[int, int], bool]) -> str:
+    """The table cells "before's total success | after's | lost | won | McNemar p" of two evaluations' episodes."""
+    lost = sum(before[k] and not after[k] for k in before)
+    won = sum(after[k] and not before[k] for k in before)
+    share = 100 / len(before)
+    return (
+        f"{share * sum(before.values()):.1f} % | {share * sum(after.values()):.1f} % | "
+        f"{lost} | {won} | {mcnemar_p(lost, won):.2g}"
+    )
+
+
 def main() -> None:
     print("| object | run | imitation | after | lost | won | McNemar p |")
     print("|---|---|---:|---:|---:|---:|---:|")
@@ -37,15 +48,8 @@ def main() -> None:
         for run, label in RUNS.items():
             if not (HERE / f"ev_{run}_{obj}").is_dir():
                 continue  # the recipe's runs were evaluated on the cylinder only
-            after = handed_over(HERE / f"ev_{run}_{obj}")
-            lost = sum(before[k] and not after[k] for k in before)
-            won = sum(after[k] and not before[k] for k in before)
-            share = 100 / len(before)
-            print(
-                f"| {obj} | {label} | {share * sum(before.values()):.1f} % | {share * sum(after.values()):.1f} % | "
-                f"{lost} | {won} | {mcnemar_p(lost, won):.2g} |"
-            )
+            print(f"| {obj} | {label} | {comparison_cells(before, handed_over(HERE / f'ev_{run}_{obj}'))} |")
 
 
-if __name__ == "__main__":  # the twenty-ninth session's paired.py imports the two helpers
+if __name__ == "__main__":  # the twenty-ninth session's paired.py imports the helpers
     main()
