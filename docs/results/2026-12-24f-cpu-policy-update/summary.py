@@ -18,17 +18,24 @@ RUNS = {
     "uncl_lr1e5": "as uncl, learning rate 1e-5 from the start",
 }
 UPDATE = ("surrogate_gain", "clipped_surrogate_gain", "clip_fraction", "approx_kl")
+COLUMNS = (  # (channel, key) of each column after the run and its iterations
+    *(("Update", key) for key in UPDATE),
+    ("Loss", "surrogate"),
+    ("Optimizer", "learning_rate"),
+    ("Value", "explained_variance"),
+)
 FIRST_ACTOR_UPDATE = 10  # critic_warmup_iterations=10: iterations 0-9 train the critic only
+SPANS = (
+    ("10 (first actor update)", slice(FIRST_ACTOR_UPDATE, FIRST_ACTOR_UPDATE + 1)),
+    ("11-25 (median)", slice(FIRST_ACTOR_UPDATE + 1, None)),
+)
 
 print("| run | iterations | " + " | ".join(UPDATE) + " | Loss/surrogate | learning rate | explained variance |")
-print("|---|---|" + "---:|" * (len(UPDATE) + 3))
+print("|---|---|" + "---:|" * len(COLUMNS))
 for run, label in RUNS.items():
     m = read_metrics(HERE / run)
-    for name, span in (("10 (first actor update)", slice(10, 11)), ("11-25 (median)", slice(11, None))):
-        cells = [np.median(np.asarray(m["Update"][key])[span]) for key in UPDATE]
-        cells += [np.median(np.asarray(m["Loss"]["surrogate"])[span])]
-        cells += [np.median(np.asarray(m["Optimizer"]["learning_rate"])[span])]
-        cells += [np.median(np.asarray(m["Value"]["explained_variance"])[span])]
+    for name, span in SPANS:
+        cells = [np.median(np.asarray(m[channel][key])[span]) for channel, key in COLUMNS]
         print(f"| {run} ({label}) | {name} | " + " | ".join(f"{c:.3g}" for c in cells) + " |")
     warmup = np.asarray(m["Value"]["explained_variance"])[:FIRST_ACTOR_UPDATE]
     print(f"| {run} | 0-9 (critic only) | | | | | | | explained variance {warmup[0]:.3f} → {warmup[-1]:.3f} |")
