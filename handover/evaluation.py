@@ -141,7 +141,8 @@ def wilson_interval(count: int, total: int, z: float = 1.959964) -> tuple[float,
 
 def summarize(records: list[EpisodeRecord], thresholds: Thresholds) -> dict:
     """Counts, percentages and Wilson intervals of the outcomes (and of total success), the endings with their
-    mean episode returns, the anomalies of the successes and the thresholds."""
+    mean episode returns, the anomalies of the successes, the quantiles of their largest speed in the giver palm
+    frame (``SPEED_QUANTILES``) and the thresholds."""
     labels = [classify_episode(r, thresholds) for r in records]
     n = len(records)
     counts = {name: labels.count(name) for name in OUTCOMES}
@@ -161,13 +162,30 @@ def summarize(records: list[EpisodeRecord], thresholds: Thresholds) -> dict:
                 values.setdefault(e, []).append(getattr(r, field))
         return {key: sum(v) / len(v) for key, v in values.items()}
 
-    anomaly_counts = {a: sum(a in anomalies(r, thresholds) for r in records if r.outcome_bits & ek.OUTCOME_SUCCESS)
+    successes = [r for r in records if r.outcome_bits & ek.OUTCOME_SUCCESS]
+    anomaly_counts = {a: sum(a in anomalies(r, thresholds) for r in successes)
                       for a in ("interpenetration", "snatch", "overflow")}  # fmt: skip
     return {"episodes": n, "outcomes": outcomes, "endings": reasons,
             "mean_return_by_ending": mean_by_ending("episode_return"),
             "mean_discounted_return_by_ending": mean_by_ending("discounted_return"),
             "mean_return_after_grasp_by_ending": mean_by_ending("return_after_grasp", grasped_only=True),
-            "anomalies_of_successes": anomaly_counts, "thresholds": asdict(thresholds)}  # fmt: skip
+            "anomalies_of_successes": anomaly_counts,
+            "speed_in_giver_frame_of_successes": speed_quantiles([r.max_speed_in_giver_frame for r in successes]),
+            "thresholds": asdict(thresholds)}  # fmt: skip
+
+
+SPEED_QUANTILES = {"median": 0.5, "p90": 0.9, "p99": 0.99, "max": 1.0}
+"""The quantiles of the §9 successes' largest speed in the giver palm frame that the summary reports: how close
+the handovers come to ``interpenetration_speed`` (a threshold on a narrow spread shifts the rate a lot)."""
+
+
+def speed_quantiles(speeds: list[float]) -> dict[str, float]:
+    """``SPEED_QUANTILES`` of ``speeds`` (linear interpolation between order statistics); {} for none."""
+    if not speeds:
+        return {}
+    levels = torch.tensor(list(SPEED_QUANTILES.values()), dtype=torch.float64)
+    values = torch.quantile(torch.tensor(speeds, dtype=torch.float64), levels)
+    return dict(zip(SPEED_QUANTILES, values.tolist(), strict=True))
 
 
 def markdown_table(summary: dict, title: str) -> str:
@@ -181,11 +199,13 @@ def markdown_table(summary: dict, title: str) -> str:
     def means(key: str) -> str:
         return _joined({k: f"{v:.1f}" for k, v in sorted(summary[key].items())})
 
+    speeds = _joined({k: f"{v:.3f}" for k, v in summary["speed_in_giver_frame_of_successes"].items()}) or "none"
     lines += ["", "Endings: " + _joined(dict(sorted(summary["endings"].items()))),
               "Mean episode return by ending: " + means("mean_return_by_ending"),
               "Mean discounted return by ending: " + means("mean_discounted_return_by_ending"),
               "Mean discounted return after the grasp by ending: " + means("mean_return_after_grasp_by_ending"),
               "Anomalies among §9 successes: " + _joined(summary["anomalies_of_successes"]),
+              "Largest speed in the giver palm frame of §9 successes [m/s]: " + speeds,
               "Thresholds: " + _joined(summary["thresholds"], " = "), ""]  # fmt: skip
     return "\n".join(lines)
 

@@ -1,5 +1,6 @@
 """The outcome classifier and the statistics on constructed episodes (TASK.md §10)."""
 
+import numpy as np
 import pytest
 import torch
 
@@ -94,6 +95,23 @@ def test_summary_counts_percentages_and_table():
     assert "Mean discounted return by ending: " in table and "success 40.0" in table and "timeout 0.5" in table
     assert "Mean discounted return after the grasp by ending: success 80.0\n" in table
 
+
+
+def test_summary_reports_the_successes_speed_quantiles_in_the_giver_frame():
+    speeds = np.random.default_rng(0).uniform(0.3, 0.6, size=37)  # some above the 0.5 threshold
+    fail = episode(ek.OUTCOME_DROP | ek.OUTCOME_GRASPED, max_speed_in_giver_frame=5.0)
+    records = [episode(SUCCESS, max_speed_in_giver_frame=float(v)) for v in speeds] + [fail]
+    summary = summarize(records, THRESHOLDS)
+    reported = summary["speed_in_giver_frame_of_successes"]
+    assert list(reported) == ["median", "p90", "p99", "max"]
+    # every §9 success, indeterminations included; the fail's 5 m/s is not one
+    np.testing.assert_allclose(list(reported.values()), np.quantile(speeds, [0.5, 0.9, 0.99, 1.0]), rtol=1e-12)
+    assert reported["max"] == speeds.max()
+    table = markdown_table(summary, "t")
+    assert f"of §9 successes [m/s]: median {np.median(speeds):.3f}, p90 " in table
+    no_success = summarize([episode(ek.OUTCOME_TIMEOUT, max_speed_in_giver_frame=0.2)], THRESHOLDS)
+    assert no_success["speed_in_giver_frame_of_successes"] == {}
+    assert "of §9 successes [m/s]: none\n" in markdown_table(no_success, "t")
 
 def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     from scipy.spatial.transform import Rotation
