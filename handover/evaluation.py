@@ -31,6 +31,10 @@ from handover.kernels import episode as ek
 
 OUTCOMES = ("success", "indetermination", "fail")
 
+SPEED_QUANTILES = {"median": 0.5, "p90": 0.9, "p99": 0.99, "max": 1.0}
+"""The quantiles of the §9 successes' largest speed in the giver palm frame that the summary reports: how close
+the handovers come to ``interpenetration_speed`` (a threshold on a narrow spread shifts the rate a lot)."""
+
 
 DISTANCE_FRAMES = ("hand", "target")
 """Per-step distances logged: d(hand frame, grasp frame), the approach (paper Fig. 7), and d(grasp frame,
@@ -172,11 +176,6 @@ def summarize(records: list[EpisodeRecord], thresholds: Thresholds) -> dict:
             "anomalies_of_successes": anomaly_counts,
             "speed_in_giver_frame_of_successes": speed_quantiles([r.max_speed_in_giver_frame for r in successes]),
             "thresholds": asdict(thresholds)}  # fmt: skip
-
-
-SPEED_QUANTILES = {"median": 0.5, "p90": 0.9, "p99": 0.99, "max": 1.0}
-"""The quantiles of the §9 successes' largest speed in the giver palm frame that the summary reports: how close
-the handovers come to ``interpenetration_speed`` (a threshold on a narrow spread shifts the rate a lot)."""
 
 
 def speed_quantiles(speeds: list[float]) -> dict[str, float]:

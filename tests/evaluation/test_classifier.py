@@ -96,7 +96,6 @@ def test_summary_counts_percentages_and_table():
     assert "Mean discounted return after the grasp by ending: success 80.0\n" in table
 
 
-
 def test_summary_reports_the_successes_speed_quantiles_in_the_giver_frame():
     speeds = np.random.default_rng(0).uniform(0.3, 0.6, size=37)  # some above the 0.5 threshold
     fail = episode(ek.OUTCOME_DROP | ek.OUTCOME_GRASPED, max_speed_in_giver_frame=5.0)
@@ -112,6 +111,7 @@ def test_summary_reports_the_successes_speed_quantiles_in_the_giver_frame():
     no_success = summarize([episode(ek.OUTCOME_TIMEOUT, max_speed_in_giver_frame=0.2)], THRESHOLDS)
     assert no_success["speed_in_giver_frame_of_successes"] == {}
     assert "of §9 successes [m/s]: none\n" in markdown_table(no_success, "t")
+
 
 def test_tracker_measures_speeds_in_the_giver_palm_frame_while_touching():
     from scipy.spatial.transform import Rotation
