@@ -381,6 +381,10 @@ def run_episodes(
 
 EVAL_OUTCOMES = ("success", "indetermination", "total_success")
 """The outcomes :class:`HeldOutEvaluation` reports, as fractions of its episodes."""
+EVAL_SPEED = "success_speed_p90"
+"""The field of :class:`HeldOutEvaluation` beside them: the 90th percentile of the §9 successes' largest speed in
+the giver palm frame [m/s] (NaN: no success), whose drift towards ``interpenetration_speed`` foretells the
+indeterminations (docs/evaluation.md)."""
 
 
 class HeldOutEvaluation:
@@ -400,10 +404,12 @@ class HeldOutEvaluation:
 
     def __call__(self, policy: Callable) -> dict[str, float]:
         """``{"<object>/<outcome>": fraction}`` of ``policy`` (observations -> mean actions) over each env's
-        episodes, for the outcomes of :data:`EVAL_OUTCOMES`."""
+        episodes, for the outcomes of :data:`EVAL_OUTCOMES`, and ``"<object>/<EVAL_SPEED>"``."""
         results = {}
         for name, env in self.envs.items():
             records = run_episodes(env, policy, self.episodes, self.thresholds, self.gamma)
-            outcomes = summarize(records, self.thresholds)["outcomes"]
+            summary = summarize(records, self.thresholds)
+            outcomes = summary["outcomes"]
             results.update({f"{name}/{outcome}": outcomes[outcome]["percent"] / 100.0 for outcome in EVAL_OUTCOMES})
+            results[f"{name}/{EVAL_SPEED}"] = summary["speed_in_giver_frame_of_successes"].get("p90", math.nan)
         return results

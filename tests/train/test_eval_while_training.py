@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 import torch
 
-from handover.evaluation import EVAL_OUTCOMES
+from handover.evaluation import EVAL_OUTCOMES, EVAL_SPEED
 from handover.logging import read_metrics
 from handover.runner import settle_sim
 from handover.runner.checkpoints import read_checkpoint
@@ -32,7 +34,7 @@ def runs(tmp_path_factory):
 @pytest.mark.slow
 def test_every_checkpoint_holds_its_evaluation_and_the_metrics_its_curve(runs):
     run_dir, _ = runs
-    names = [f"{obj}/{outcome}" for obj in ("prism", "cylinder") for outcome in EVAL_OUTCOMES]
+    names = [f"{obj}/{field}" for obj in ("prism", "cylinder") for field in (*EVAL_OUTCOMES, EVAL_SPEED)]
     for name in checkpoint_files(run_dir):
         results = read_checkpoint(run_dir / name)["infos"]["eval"]
         assert list(results) == names
@@ -41,6 +43,8 @@ def test_every_checkpoint_holds_its_evaluation_and_the_metrics_its_curve(runs):
             # fractions of 3 episodes
             assert all(round(3 * value, 9) in (0, 1, 2, 3) for value in (success, ind, total))
             assert total == pytest.approx(success + ind)
+            speed = results[f"{obj}/{EVAL_SPEED}"]  # over the §9 successes, indeterminations included
+            assert speed >= 0 if total > 0 else math.isnan(speed)
     curve = read_metrics(run_dir)["Eval"]
     assert list(curve["iteration"]) == [0, 1] and list(curve["env_steps"]) == [16, 32]
     assert set(names) <= set(curve)
@@ -66,7 +70,8 @@ def test_the_checkpoint_a_time_budget_stops_at_is_evaluated_too(tmp_path):
     check_ok(run_app(*REAL, *EVAL, "max_iterations=50", "save_interval=100", "time_budget_s=0",
                      f"hydra.run.dir={run_dir}", timeout=900))  # fmt: skip
     assert checkpoint_files(run_dir) == ["model_0.pt"]
-    assert list(read_checkpoint(run_dir / "model_0.pt")["infos"]["eval"]) == [f"prism/{o}" for o in EVAL_OUTCOMES]
+    expected = [f"prism/{field}" for field in (*EVAL_OUTCOMES, EVAL_SPEED)]
+    assert list(read_checkpoint(run_dir / "model_0.pt")["infos"]["eval"]) == expected
     assert list(read_metrics(run_dir)["Eval"]["iteration"]) == [0]
 
 
