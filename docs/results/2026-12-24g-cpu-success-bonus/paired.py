@@ -34,7 +34,5 @@ def label(eval_dir: Path) -> str:
 print("| earlier | later | earlier's total success | later's | lost | won | McNemar p |")
 print("|---|---|---:|---:|---:|---:|---:|")
 for earlier_dir, later_dir in PAIRS:
-    earlier, later = handed_over(earlier_dir), handed_over(later_dir)
-    if earlier.keys() != later.keys():
-        raise ValueError(f"{earlier_dir} and {later_dir} hold different episodes")
-    print(f"| {label(earlier_dir)} | {label(later_dir)} | {comparison_cells(earlier, later)} |")
+    cells = comparison_cells(handed_over(earlier_dir), handed_over(later_dir))
+    print(f"| {label(earlier_dir)} | {label(later_dir)} | {cells} |")

@@ -30,7 +30,15 @@ def mcnemar_p(lost: int, won: int) -> float:
 
 
 def comparison_cells(before: dict[tuple[int, int], bool], after: dict[tuple[int, int], bool]) -> str:
-    """The table cells "before's total success | after's | lost | won | McNemar p" of two evaluations' episodes."""
+    """The table cells "before's total success | after's | lost | won | McNemar p" of two evaluations' episodes.
+
+    Raises:
+        ValueError: the two evaluations hold different episodes.
+    """
+    if before.keys() != after.keys():
+        only_one = min(before.keys() ^ after.keys())
+        raise ValueError(f"the two evaluations hold different episodes ({len(before)} and {len(after)}; "
+                         f"(world, episode) {only_one} is in one only)")  # fmt: skip
     lost = sum(before[k] and not after[k] for k in before)
     won = sum(after[k] and not before[k] for k in before)
     share = 100 / len(before)

@@ -18,7 +18,9 @@ def write_outcomes(eval_dir: Path) -> None:
     with open(eval_dir / "outcomes.csv", "w", newline="") as out:
         writer = csv.writer(out)
         writer.writerow(COLUMNS)
-        writer.writerows([r[c] if c != "max_speed_in_giver_frame" else f"{r[c]:.4f}" for c in COLUMNS] for r in records)
+        writer.writerows(
+            [r["world"], r["episode"], r["outcome"], f"{r['max_speed_in_giver_frame']:.4f}"] for r in records
+        )
 
 
 if __name__ == "__main__":

@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
+from handover.evaluation import Thresholds
+
 HERE = Path(__file__).parent
 FIRST_UPDATE = HERE.parents[1] / "2026-12-24f-cpu-policy-update" / "first_update"
 sys.path.insert(0, str(FIRST_UPDATE))
@@ -31,7 +33,7 @@ PAIRS = (
       for earlier, later in (("imit", "b300_238"), ("imit", "b3000_239"), ("b300_238", "b3000_239"))),
     *((o, "moving_giver", "imit", "b3000_239") for o in OBJECTS),
 )  # fmt: skip
-INTERPENETRATION_SPEED = 0.5  # [m/s] conf/shared/thresholds.yaml
+INTERPENETRATION_SPEED = Thresholds().interpenetration_speed  # [m/s] the evaluation's default
 
 
 def eval_dir(run: str, obj: str, perturbation: str) -> Path:
@@ -49,10 +51,9 @@ def handover_speeds(directory: Path) -> np.ndarray:
 print("| object | giver | earlier | later | earlier's total success | later's | lost | won | McNemar p |")
 print("|---|---|---|---|---:|---:|---:|---:|---:|")
 for obj, perturbation, earlier, later in PAIRS:
-    before, after = handed_over(eval_dir(earlier, obj, perturbation)), handed_over(eval_dir(later, obj, perturbation))
-    if before.keys() != after.keys():
-        raise ValueError(f"{earlier} and {later} on {obj} ({perturbation}) hold different episodes")
-    cells = comparison_cells(before, after)
+    cells = comparison_cells(
+        handed_over(eval_dir(earlier, obj, perturbation)), handed_over(eval_dir(later, obj, perturbation))
+    )
     print(f"| {obj} | {perturbation} | {LABELS[earlier]} | {LABELS[later]} | {cells} |")
 
 print("\n## The handovers' largest speed in the giver's palm frame while it touched the object [m/s]\n")
