@@ -175,7 +175,9 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
                          "reward": cfg.reward.distance, "seed": cfg.seed,
                          "episode_length": env.max_episode_length, "worlds": worlds,
                          "speed_window_steps": thresholds.window_steps(env.cfg.sim.control_dt),
-                         "gamma": gamma, "differs_from_training": differences}  # fmt: skip
+                         "gamma": gamma, "differs_from_training": differences,
+                         # the centre of the giver box, against which the records' giver_palm_start read
+                         "giver_home_palm": list(env.bank.home_palm)}  # fmt: skip
     summary["episode_records"] = [{**asdict(r), "outcome": classify_episode(r, thresholds)} for r in records]
     run_dir.mkdir(parents=True, exist_ok=True)
     write_new(run_dir / "eval.json", json.dumps(summary, indent=2))

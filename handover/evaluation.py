@@ -88,6 +88,9 @@ class EpisodeRecord:
     at_target_touching_giver: bool = False
     """On the last measured step the grasp frame was within the §9 success distance of the target while the
     giver still touched the object: only the release was missing."""
+    giver_palm_start: tuple[float, ...] = ()
+    """The giver palm's pose after the episode's reset (world frame; x, y, z, then quaternion x, y, z, w): the
+    sampled giver pose of TASK.md §3, the object rigid in its hand. Failures can be read against it."""
 
 
 def anomalies(record: EpisodeRecord, thresholds: Thresholds) -> list[str]:
@@ -251,6 +254,7 @@ class EpisodeTracker:
         self.grasp_step = torch.zeros(n, slots, dtype=torch.int64, device=device)
         self.return_after_grasp = torch.zeros(n, slots, device=device)
         self.at_target_touching = torch.zeros(n, slots, dtype=torch.bool, device=device)
+        self.palm_start = torch.zeros(n, slots, 7, device=device)
         # per world: the episode in progress
         self.count = torch.zeros(n, dtype=torch.int64, device=device)
         """Episodes of each world finished so far (the index of the one in progress)."""
@@ -262,6 +266,7 @@ class EpisodeTracker:
         self._grasp_step = torch.full((n,), -1, dtype=torch.int64, device=device)
         self._after_grasp = torch.zeros(n, device=device)
         self._at_target_touching = torch.zeros(n, dtype=torch.bool, device=device)
+        self._palm_start = torch.zeros(n, 7, device=device)
         # the last window_steps object centres (world, giver palm frame); row _oldest is window_steps old
         self._history = torch.zeros(2, self.window_steps, n, 3, device=device)
         self._oldest = 0
@@ -274,6 +279,7 @@ class EpisodeTracker:
     def start(self, object_p: torch.Tensor, palm: torch.Tensor) -> None:
         """The state after the reset: object centre (N, 3), giver palm (N, 7) (p, q xyzw), world frame."""
         self._history[:] = torch.stack([object_p, _rotate_inverse(palm[:, 3:], object_p - palm[:, :3])])[:, None]
+        self._palm_start.copy_(palm)
 
     def update(self, dones: torch.Tensor, outcome: torch.Tensor, object_p: torch.Tensor, palm: torch.Tensor,
                giver_force: torch.Tensor, overflow_count: torch.Tensor, reward: torch.Tensor,
@@ -303,8 +309,10 @@ class EpisodeTracker:
         slot = ended[:, None] & (self._slot[None, :] == self.count[:, None])  # no host sync
         for done, current in ((self.outcome, outcome.long()), *self._measurements()):
             done.copy_(torch.where(slot, current[:, None], done))
+        self.palm_start.copy_(torch.where(slot[..., None], self._palm_start[:, None], self.palm_start))
         # the ended worlds start their next episode from the state these values already show
         self.count += ended.long()
+        self._palm_start.copy_(torch.where(ended[:, None], palm, self._palm_start))
         for _, current in self._measurements():
             current.masked_fill_(ended, 0)
         self._grasp_step.masked_fill_(ended, -1)  # no grasp yet
@@ -327,11 +335,13 @@ class EpisodeTracker:
         in_progress = self.pending[:, None] & (self._slot[None, :] == self.count[:, None])
         cols = [torch.where(in_progress, current[:, None], done).cpu().tolist()
                 for done, current in ((self.outcome, torch.zeros_like(self.steps)), *self._measurements())]
+        palm_start = torch.where(in_progress[..., None], self._palm_start[:, None], self.palm_start).cpu().tolist()
         return [EpisodeRecord(world=w, episode=k, outcome_bits=cols[0][w][k], length=cols[1][w][k],
                               max_speed_in_giver_frame=cols[2][w][k], max_speed_touching_giver=cols[3][w][k],
                               overflow_steps=cols[4][w][k], episode_return=cols[5][w][k],
                               discounted_return=cols[6][w][k], grasp_step=cols[7][w][k],
-                              return_after_grasp=cols[8][w][k], at_target_touching_giver=cols[9][w][k])
+                              return_after_grasp=cols[8][w][k], at_target_touching_giver=cols[9][w][k],
+                              giver_palm_start=tuple(palm_start[w][k]))
                 for w, quota in enumerate(self.quota.tolist()) for k in range(quota)]  # fmt: skip
 
 

@@ -226,6 +226,39 @@ def record_episode_end(
     episode_length[w] = wp.int64(0)
 
 
+@wp.func
+def first_above(cdf: wp.array[float], u: float) -> int:
+    """The first index whose ``cdf`` (non-decreasing) exceeds ``u`` (the last one if none does: rounding)."""
+    lo = int(0)  # noqa: RUF046, UP018  (Warp: a variable the loop reassigns is declared by its type)
+    hi = cdf.shape[0] - 1
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if cdf[mid] > u:
+            hi = mid
+        else:
+            lo = mid + 1
+    return lo
+
+
+@wp.kernel
+def count_bank_endings(
+    reset_mask: wp.array[wp.bool],
+    outcome: wp.array[wp.int32],
+    bank_index: wp.array[wp.int32],
+    # state, read and updated
+    bank_endings: wp.array2d[float],
+):
+    """Per bank entry, add each ending episode (``reset_mask``, before its reset) that started from it to column
+    0 of ``bank_endings`` and, if it was not a §9 success, to column 1: ``failure_weighted``'s counts."""
+    w = wp.tid()
+    if not reset_mask[w]:
+        return
+    k = bank_index[w]
+    wp.atomic_add(bank_endings, k, 0, 1.0)
+    if (outcome[w] & OUTCOME_SUCCESS) == 0:
+        wp.atomic_add(bank_endings, k, 1, 1.0)
+
+
 @wp.kernel
 def prepare_reset(
     reset_mask: wp.array[wp.bool],
@@ -237,6 +270,7 @@ def prepare_reset(
     bank_offset: wp.array2d[float],
     bank_draw_order: wp.array[wp.int32],
     bank_draw_count: wp.array[wp.int32],
+    bank_draw_cdf: wp.array[float],
     giver_arm_coords: wp.array[wp.int32],
     object_coords: wp.array[wp.int32],
     linear_speed: float,
@@ -254,14 +288,20 @@ def prepare_reset(
     """Draw a bank entry per resetting world (seeded by world and episode count) into the reset buffers.
 
     The draw is uniform over the first ``bank_draw_count[0]`` entries of ``bank_draw_order`` (the
-    curriculum's share of the bank; all of it, in bank order, without a curriculum)."""
+    curriculum's share of the bank; all of it, in bank order, without a curriculum); with a non-empty
+    ``bank_draw_cdf`` (the cumulative weights of the bank entries, ``failure_weighted``) entry k comes with
+    probability ``(cdf[k] - cdf[k - 1]) / cdf[-1]`` instead."""
     w = wp.tid()
     if not reset_mask[w]:
         return
     # One random stream per (world, episode): draws never depend on other worlds or on timing.
     state = wp.rand_init(seed, w + reset_mask.shape[0] * episode_count[w])
     episode_count[w] = episode_count[w] + 1
-    k = bank_draw_order[int(wp.randu(state) % wp.uint32(bank_draw_count[0]))]
+    k = int(0)  # noqa: RUF046, UP018  (Warp: a variable the branches reassign is declared by its type)
+    if bank_draw_cdf.shape[0] == 0:
+        k = bank_draw_order[int(wp.randu(state) % wp.uint32(bank_draw_count[0]))]
+    else:
+        k = first_above(bank_draw_cdf, wp.randf(state) * bank_draw_cdf[bank_draw_cdf.shape[0] - 1])
     bank_index[w] = k
     base = w * params.coords_per_world
     for c in range(params.coords_per_world):
@@ -371,15 +411,21 @@ def launch_record_episode_end(*, outcome, terms, grasped, hand_distance, target_
     )
 
 
+def launch_count_bank_endings(*, reset_mask, outcome, bank_index, bank_endings) -> None:
+    wp.launch(count_bank_endings, dim=reset_mask.shape[0], inputs=[reset_mask, outcome, bank_index],
+              outputs=[bank_endings], device=reset_mask.device)  # fmt: skip
+
+
 def launch_prepare_reset(*, reset_mask, seed, home_q, home_target_q, bank, bank_draw_order, bank_draw_count,
-                         giver_arm_coords, object_coords, linear_speed, angular_speed, params, episode, reset_joint_q,
-                         reset_target_q, giver) -> None:  # fmt: skip
+                         bank_draw_cdf, giver_arm_coords, object_coords, linear_speed, angular_speed, params, episode,
+                         reset_joint_q, reset_target_q, giver) -> None:  # fmt: skip
     """Launch :func:`prepare_reset`: bank draws into the scene's reset buffers and the giver motion state."""
     wp.launch(
         prepare_reset,
         dim=reset_mask.shape[0],
         inputs=[reset_mask, seed, home_q, home_target_q, bank.arm_q, bank.object_q, bank.offset, bank_draw_order,
-                bank_draw_count, giver_arm_coords, object_coords, linear_speed, angular_speed, params, episode.count],
+                bank_draw_count, bank_draw_cdf, giver_arm_coords, object_coords, linear_speed, angular_speed, params,
+                episode.count],
         outputs=[reset_joint_q, reset_target_q, episode.bank_index, giver.offset, giver.velocity],
         device=reset_mask.device,
     )

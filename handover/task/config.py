@@ -18,7 +18,7 @@ from handover.kernels import RewardConfig
 from handover.sim.config import ObjectConfig, SceneConfig, SimConfig, from_dict
 
 PERTURBATIONS = ("none", "moving_giver")
-CURRICULA = ("none", "giver_box")
+CURRICULA = ("none", "giver_box", "failure_weighted")
 
 
 def _require_positive(name: str, value: Any, unit: str, infinite: str) -> None:
@@ -163,6 +163,12 @@ class CurriculumConfig:
     episodes have ended (over as many log reads, one per PPO iteration, as that takes), the level grows
     by ``step`` if their success rate is ``success_threshold`` or more, up to 1 (the whole box).
     ``none``: the whole box from the start.
+
+    ``failure_weighted`` (the whole box from the start; the ``giver_box`` keys unused): resets draw each bank
+    entry in proportion to ``floor`` plus its failure rate, ``(failures + prior_failure * prior_episodes) /
+    (episodes + prior_episodes)`` over the episodes that started from it, each log read (one PPO iteration)
+    redrawing the weights and then keeping ``decay`` of every count: the starts the policy fails from come more
+    often, and every start keeps at least ``floor / (floor + 1)`` of its failing peers' share.
     """
 
     name: str = "none"
@@ -170,6 +176,10 @@ class CurriculumConfig:
     step: float = 0.0
     success_threshold: float = 1.0
     min_episodes: int = 1
+    floor: float = 0.1
+    prior_episodes: float = 1.0
+    prior_failure: float = 0.5
+    decay: float = 0.98
 
     def __post_init__(self) -> None:
         if self.name not in CURRICULA:
@@ -182,6 +192,14 @@ class CurriculumConfig:
             raise ValueError(f"curriculum.success_threshold must be in [0, 1], got {self.success_threshold!r}")
         if not isinstance(self.min_episodes, int) or self.min_episodes < 1:
             raise ValueError(f"curriculum.min_episodes must be a positive integer, got {self.min_episodes!r}")
+        if not self.floor > 0.0:
+            raise ValueError(f"curriculum.floor must be > 0 (every start stays drawn), got {self.floor!r}")
+        if not self.prior_episodes > 0.0:
+            raise ValueError(f"curriculum.prior_episodes must be > 0, got {self.prior_episodes!r}")
+        if not 0.0 <= self.prior_failure <= 1.0:
+            raise ValueError(f"curriculum.prior_failure must be in [0, 1], got {self.prior_failure!r}")
+        if not 0.0 < self.decay <= 1.0:
+            raise ValueError(f"curriculum.decay must be in (0, 1], got {self.decay!r}")
 
 
 @dataclass(kw_only=True)

@@ -87,6 +87,14 @@ class HandoverEnv(VecEnv):
         self._bank_draw_order = wp.array(order.astype(np.int32), device=dev)
         self._bank_draw_count = wp.zeros(1, dtype=wp.int32, device=dev)
         self._set_curriculum_level(cfg.curriculum.start_level)
+        # failure_weighted: the draw's cumulative weights over the bank (empty: the uniform draw above) and
+        # each entry's decayed counts of the episodes that started from it and of their failures
+        self._bank_draw_cdf = wp.zeros(0, dtype=float, device=dev)
+        self._bank_endings = None
+        if cfg.curriculum.name == "failure_weighted":
+            self._bank_draw_cdf = wp.zeros(entries, dtype=float, device=dev)
+            self._bank_endings = wp.zeros((entries, 2), dtype=float, device=dev)
+            self._draw_by_failures(np.zeros((entries, 2)))
         self._hand = HandTables.build(scene, cfg.task)
         self._receiver_arm = self._arm_tables(scene.receiver, cfg.task.ik_damping)
         self._giver_arm = self._arm_tables(scene.giver, cfg.perturbation.ik_damping)
@@ -273,6 +281,10 @@ class HandoverEnv(VecEnv):
             episode=self._episode, dones=self._dones, time_outs=self._time_outs, reset_mask=scene.reset_mask,
             log_sum=self._log_sum, log_count=self._log_count,
         )  # fmt: skip
+        if self._bank_endings is not None:  # before the reset draws the ended worlds' next entries
+            ek.launch_count_bank_endings(reset_mask=scene.reset_mask, outcome=self._outcome,
+                                         bank_index=self._episode.bank_index,
+                                         bank_endings=self._bank_endings)  # fmt: skip
         self._reset_section()
 
     def _reset_section(self, *, all_worlds: bool = False) -> None:
@@ -283,6 +295,7 @@ class HandoverEnv(VecEnv):
         ek.launch_prepare_reset(
             reset_mask=scene.reset_mask, seed=self.cfg.seed, home_q=self._home_q, home_target_q=self._home_target_q,
             bank=self.bank, bank_draw_order=self._bank_draw_order, bank_draw_count=self._bank_draw_count,
+            bank_draw_cdf=self._bank_draw_cdf,
             giver_arm_coords=self._giver_arm_coords, object_coords=self._object_coords,
             linear_speed=pert.linear_speed, angular_speed=pert.angular_speed, params=self._params,
             episode=self._episode, reset_joint_q=scene.reset_joint_q, reset_target_q=scene.reset_target_q,
@@ -418,8 +431,12 @@ class HandoverEnv(VecEnv):
         self._t["log_sum"].zero_()
         self._t["log_count"].zero_()
         means = {key: float(s / c) for key, s, c in zip(ek.EPISODE_LOG_KEYS, sums, counts, strict=True) if c > 0}
-        if self.cfg.curriculum.name != "none":
+        curriculum = self.cfg.curriculum
+        if curriculum.name == "giver_box":
             self._advance_curriculum(means.get(SUCCESS_KEY, 0.0), int(counts[ek.EPISODE_LOG_KEYS.index(SUCCESS_KEY)]))
+        if curriculum.name == "failure_weighted":
+            means.update(self._draw_by_failures(self._bank_endings.numpy(), keep=curriculum.decay))
+        if curriculum.name != "none":
             means["/curriculum/level"] = self.curriculum_level
         return means
 
@@ -448,12 +465,32 @@ class HandoverEnv(VecEnv):
             log.info("curriculum: %s giver box level %.2f (success %.2f over %d episodes)", self.cfg.object.name,
                      self.curriculum_level, successes / ended, ended)  # fmt: skip
 
+    def _draw_by_failures(self, endings: np.ndarray, *, keep: float = 1.0) -> dict[str, float]:
+        """``failure_weighted``: draw from the next resets on by the failure rates of ``endings`` (per bank entry:
+        episodes, failures) and count on from ``keep`` of them; returns the log's failure rates, the bank's mean
+        and the draw's."""
+        c = self.cfg.curriculum
+        rate = (endings[:, 1] + c.prior_failure * c.prior_episodes) / (endings[:, 0] + c.prior_episodes)
+        weight = c.floor + rate
+        cdf, kept = np.cumsum(weight).astype(np.float32), (keep * endings).astype(np.float32)
+
+        def upload() -> None:
+            self._bank_draw_cdf.assign(cdf)
+            self._bank_endings.assign(kept)
+
+        self._on_warp_stream(upload)
+        return {"/curriculum/failure_rate": float(rate.mean()),
+                "/curriculum/drawn_failure_rate": float(weight @ rate / weight.sum())}  # fmt: skip
+
     def state_dict(self) -> dict:
-        """Env state a resumed run restores (saved in the checkpoints): the curriculum and its level; nothing
-        without a curriculum."""
+        """Env state a resumed run restores (saved in the checkpoints): the curriculum and its level, and
+        ``failure_weighted``'s counts per bank entry; nothing without a curriculum."""
         if self.cfg.curriculum.name == "none":
             return {}
-        return {"curriculum": self.cfg.curriculum.name, "curriculum_level": self.curriculum_level}
+        state = {"curriculum": self.cfg.curriculum.name, "curriculum_level": self.curriculum_level}
+        if self._bank_endings is not None:
+            state["bank_endings"] = wp.to_torch(self._bank_endings).cpu().clone()
+        return state
 
     def load_state_dict(self, state: dict) -> None:
         """Restore what :meth:`state_dict` returned; takes effect from the next resets. From a multi-object
@@ -473,6 +510,14 @@ class HandoverEnv(VecEnv):
                      state["curriculum_level"], origin, name, self.curriculum_level)  # fmt: skip
             return
         self._set_curriculum_level(float(state["curriculum_level"]))
+        endings = state.get("bank_endings")
+        if self._bank_endings is None or endings is None:
+            return
+        if tuple(endings.shape) != tuple(self._bank_endings.shape):
+            log.info("curriculum: the saved counts cover %d bank entries, this bank has %d; counting afresh",
+                     endings.shape[0], self._bank_endings.shape[0])  # fmt: skip
+            return
+        self._draw_by_failures(endings.double().numpy())
 
     # ------------------------------------------------------------------ inspection
     def task_views(self) -> dict[str, torch.Tensor]:

@@ -207,6 +207,26 @@ def test_tracker_takes_the_first_quota_episodes_of_every_world():
     assert [r.discounted_return for r in records] == [1.0, 2.0, 3.0, 27.5]
 
 
+def test_tracker_keeps_the_giver_palm_pose_each_episode_started_from():
+    # a new random palm pose every step; world 0 ends an episode on steps 1 and 3 (quota 3: its third is still
+    # pending at the end), world 1 on step 2 (quota 1, later episodes not counted). An ended world shows its
+    # reset state on its ending step: that step's palm is the next episode's start.
+    palms = torch.tensor(np.random.default_rng(1).normal(size=(5, 2, 7)), dtype=torch.float32)
+    tracker = EpisodeTracker(torch.tensor([3, 1]), 0.01, THRESHOLDS, gamma=0.5)
+    tracker.start(torch.zeros(2, 3), palms[0])
+    dones = [[1, 0], [0, 1], [1, 0], [0, 1]]
+    for step, done in enumerate(dones, start=1):
+        done, zeros = torch.tensor(done), torch.zeros(2)
+        tracker.update(done, done * SUCCESS, torch.zeros(2, 3), palms[step], zeros, zeros, zeros,
+                       NO_GRASP.expand(2), AWAY.expand(2))  # fmt: skip
+    records = tracker.records()
+    assert [(r.world, r.episode) for r in records] == [(0, 0), (0, 1), (0, 2), (1, 0)]
+    expected = [palms[0, 0], palms[1, 0], palms[3, 0], palms[0, 1]]
+    for record, palm in zip(records, expected, strict=True):
+        assert record.giver_palm_start == tuple(palm.tolist())
+    assert records[2].outcome_bits == 0  # the pending one: its start is known before its ending
+
+
 def test_tracker_discounts_the_rewards_after_the_first_grasp():
     # the env's grasp step: world 0 grasps at step 3 and ends at step 5 (the reset makes it -1), then a
     # second episode without a grasp; world 1 shows a grasp step only on its ending step, where the

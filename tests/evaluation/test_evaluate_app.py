@@ -11,6 +11,7 @@ import pytest
 import torch
 from omegaconf import DictConfig, OmegaConf
 from rsl_rl.env import VecEnv
+from scipy.spatial.transform import Rotation
 from tensordict import TensorDict
 
 from handover.assets import SENSOR_LINKS
@@ -83,6 +84,14 @@ def test_scripted_evaluation_writes_readable_results(scripted_run):
     discounted = np.asarray(episodes["discounted_return"])
     assert ((-weight <= discounted) & (discounted <= 9.75 * weight)).all() and (discounted != returns).all()
     assert (np.asarray(episodes["grasp_step"]) == -1).all() and summary["mean_return_after_grasp_by_ending"] == {}
+    # each episode's giver palm start is a draw from the TASK.md §3 box around the home palm (extrinsic XYZ
+    # angles of its rotation from home), within the bank's IK tolerances; the six episodes' draws differ
+    home = np.asarray(summary["config"]["giver_home_palm"])
+    starts = np.asarray([r["giver_palm_start"] for r in summary["episode_records"]])
+    assert starts.shape == (6, 7) and len(np.unique(starts.round(4), axis=0)) == 6
+    assert (np.abs(starts[:, :3] - home[:3]) <= 0.15 + 1e-3).all()
+    angles = (Rotation.from_quat(starts[:, 3:]) * Rotation.from_quat(home[3:]).inv()).as_euler("xyz")
+    assert (np.abs(angles) <= np.array([0.3, 0.6, 0.3]) + 0.01).all() and np.abs(angles).max() > 0.05
     # one row per step from the reset (t = 0) to the step before each episode's end; worlds 2 and 3 stop
     # after their one episode, worlds 0 and 1 start their second at step 40
     assert list(distances["step"]) == list(range(80))

@@ -118,11 +118,15 @@ def test_a_level_is_restored_only_into_the_curriculum_that_reached_it(env, caplo
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        ({"name": "box"}, "curriculum.name='box'; allowed: none, giver_box"),
+        ({"name": "box"}, "curriculum.name='box'; allowed: none, giver_box, failure_weighted"),
         ({"start_level": 0.0}, r"curriculum.start_level must be in \(0, 1\]"),
         ({"step": -0.1}, r"curriculum.step must be in \[0, 1\]"),
         ({"success_threshold": 1.5}, r"curriculum.success_threshold must be in \[0, 1\]"),
         ({"min_episodes": 0}, "curriculum.min_episodes must be a positive integer"),
+        ({"floor": 0.0}, r"curriculum.floor must be > 0 \(every start stays drawn\), got 0.0"),
+        ({"prior_episodes": -1.0}, "curriculum.prior_episodes must be > 0, got -1.0"),
+        ({"prior_failure": 1.5}, r"curriculum.prior_failure must be in \[0, 1\], got 1.5"),
+        ({"decay": 0.0}, r"curriculum.decay must be in \(0, 1\], got 0.0"),
         ({"level": 0.3}, r"unknown CurriculumConfig keys \['level'\]"),
     ],
 )
@@ -153,3 +157,95 @@ def test_acting_with_a_checkpoint_keeps_the_configured_level(env, tmp_path):
     env.load_state_dict(_saved(1.0))
     acting_runner(agent, env, "cpu").load(str(tmp_path / "model.pt"))
     assert env.curriculum_level == 1.0
+
+
+# ---------------------------------------------------------------- failure_weighted
+
+
+def _weighted_env(**curriculum):
+    from handover.task import make_env
+
+    cfg = env_cfg(num_envs=WORLDS, episode_length=3)  # every episode times out on its third step: a failure
+    cfg["curriculum"] = {"name": "failure_weighted", **curriculum}
+    return make_env(cfg)
+
+
+@pytest.fixture(scope="module")
+def weighted_env():
+    return _weighted_env(floor=0.2, prior_episodes=2.0, prior_failure=0.25, decay=0.5)
+
+
+def test_failure_weighted_counts_each_ended_episode_on_the_entry_it_started_from(weighted_env):
+    env = weighted_env
+    env.reset()
+    entries = env.bank.arm_q.shape[0]
+    env._draw_by_failures(np.zeros((entries, 2)))  # counting afresh
+    started = env.task_views()["bank_index"].tolist()
+    for _ in range(2):
+        env.step(torch.zeros(WORLDS, 9))
+    # the third step times every episode out: counted on its entry before the reset draws the next ones, and
+    # the log read after it redraws the weights and halves the counts (decay 0.5)
+    log = env.step(torch.zeros(WORLDS, 9))[3]["log"]
+    expected = np.zeros((entries, 2))
+    np.add.at(expected, started, 0.5)
+    np.testing.assert_allclose(env._bank_endings.numpy(), expected)
+    # the weights the log read drew from: (failures + 0.25 * 2) / (episodes + 2), plus the floor of 0.2
+    rate = (2 * expected[:, 1] + 0.5) / (2 * expected[:, 0] + 2.0)
+    np.testing.assert_allclose(np.diff(env._bank_draw_cdf.numpy(), prepend=0.0), 0.2 + rate, rtol=1e-5)
+    assert log["/curriculum/failure_rate"] == pytest.approx(rate.mean())
+    weight = 0.2 + rate
+    assert log["/curriculum/drawn_failure_rate"] == pytest.approx(weight @ rate / weight.sum())
+    assert log["/curriculum/drawn_failure_rate"] > log["/curriculum/failure_rate"] and log["/curriculum/level"] == 1
+
+
+def test_failure_weighted_draws_each_entry_in_proportion_to_its_weight(weighted_env):
+    env = weighted_env
+    entries = env.bank.arm_q.shape[0]
+    cdf = np.zeros(entries, dtype=np.float32)
+    cdf[3:] = 1.0  # entry 3 weight 1, entry 10 weight 3, every other entry 0
+    cdf[10:] = 4.0
+    env._bank_draw_cdf.assign(cdf)
+    drawn = []
+    for _ in range(40):
+        env.reset()
+        drawn += env.task_views()["bank_index"].tolist()
+    counts = np.bincount(drawn, minlength=entries)
+    assert counts.sum() == counts[3] + counts[10] == 40 * WORLDS
+    # 320 draws: entry 3's share 1/4, binomial standard deviation 0.024
+    assert 0.25 - 0.1 < counts[3] / counts.sum() < 0.25 + 0.1
+
+
+def test_failure_weighted_counts_survive_a_checkpoint_round_trip(weighted_env, caplog):
+    env = weighted_env
+    entries = env.bank.arm_q.shape[0]
+    endings = np.random.default_rng(0).uniform(0.0, 3.0, (entries, 2))
+    env._draw_by_failures(endings)
+    state = env.state_dict()
+    assert state["curriculum"] == "failure_weighted" and state["bank_endings"].shape == (entries, 2)
+    restored = _weighted_env()
+    restored.load_state_dict(state)
+    np.testing.assert_allclose(restored._bank_endings.numpy(), endings, rtol=1e-6)
+    # the restored env's own prior and floor (the defaults) weigh the saved counts
+    c = restored.cfg.curriculum
+    rate = (endings[:, 1] + c.prior_failure * c.prior_episodes) / (endings[:, 0] + c.prior_episodes)
+    np.testing.assert_allclose(np.diff(restored._bank_draw_cdf.numpy(), prepend=0.0), c.floor + rate, rtol=1e-4)
+    # counts of another bank are not taken
+    with caplog.at_level("INFO", logger="handover.task.env"):
+        restored.load_state_dict({**state, "bank_endings": state["bank_endings"][:-1]})
+    assert f"the saved counts cover {entries - 1} bank entries, this bank has {entries}" in caplog.text
+    np.testing.assert_allclose(restored._bank_endings.numpy(), endings, rtol=1e-6)
+
+
+UNIFORM_FIRST_DRAWS = [40, 42, 6, 52, 3, 25, 69, 37]
+"""The bank entries the constructor's reset of 8 worlds drew (seed 0, the 128-entry test bank) before
+``failure_weighted`` existed, read from that code."""
+
+
+def test_the_uniform_draw_is_unchanged_beside_the_weighted_one():
+    """Without failure_weighted the reset draws are those of before it existed: held-out evaluations keep their
+    episodes, and earlier evaluations stay comparable episode by episode."""
+    from handover.task import make_env
+
+    env = make_env(env_cfg(num_envs=WORLDS))
+    assert env._bank_draw_cdf.shape == (0,) and env._bank_endings is None
+    assert env.task_views()["bank_index"].tolist() == UNIFORM_FIRST_DRAWS
