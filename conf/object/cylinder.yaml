@@ -4,6 +4,7 @@ name: cylinder
 mass: 0.00025        # [kg] the paper's code: 0.25 g; a realistic 0.1 is too heavy for the receiver hand (docs/task.md)
 friction: 2.0        # Coulomb, object-hand contacts take the larger of the two (hands: 1.0); docs/deviations.md
 grasp_offset: -0.175 # grasp frame on the long axis from the centre [m] (TASK.md §4)
+axial_symmetry: 0    # every turn about the long axis maps it onto itself (task.symmetric_grasp)
 # The giver's grasp on this object, a rest state of the simulation calibrated by
 # `python -m handover.sim.grasp NAME` (last round's drift 4.5e-05 m): targets and settled angles [rad],
 # and the object pose in the giver palm frame.

@@ -26,6 +26,8 @@ hand_frame_offset: [0.031, 0.0, -0.0356]  # [m] back frame -> hand frame, in the
 grasp_end_inset: null        # [m] set: the grasp frame this far inside each object's lower end face, replacing
                              # object.grasp_offset (0.05: 0.175 m from the centre on the long objects, 0.125 m
                              # on the short ones, where the 0.175 m is the end face; beyond the paper)
+symmetric_grasp: false       # true: the grasp frame turned about the long axis by the object's symmetry
+                             # (object.axial_symmetry) nearest the hand frame, every step (beyond the paper)
 # --- episode end (TASK.md §9)
 drop_height: 0.25            # [m] object centre below this: fail
 tool_min_height: 0.1         # [m] receiver tool below this: fail

@@ -45,6 +45,11 @@ class TaskParams:
     success_counts_as_timeout: wp.int32
     control_dt: wp.float32
     """[s] policy step."""
+    grasp_symmetry: wp.int32
+    """Turns of the grasp frame the hand frame may take it by, per revolution about ``grasp_symmetry_axis``: 1
+    none (the paper), n every n-th of a turn, 0 any turn (``nearest_symmetric_grasp``)."""
+    grasp_symmetry_axis: wp.vec3
+    """The object's long axis in the grasp frame (unit)."""
 
 
 @wp.struct
@@ -156,6 +161,21 @@ def mean_position(body_q: wp.array[wp.transform], first: int, bodies: wp.array[w
     return p / float(bodies.shape[0])
 
 
+@wp.func
+def nearest_symmetric_grasp(grasp: wp.transform, hand: wp.transform, symmetry: int, axis: wp.vec3) -> wp.transform:
+    """``grasp`` turned about its ``axis`` (unit, grasp frame) by the turn, a multiple of 2π/``symmetry`` (any
+    angle for 0), that brings its orientation nearest ``hand``'s: the twist of the hand in the grasp frame about
+    ``axis`` (swing-twist decomposition), rounded to the symmetry. Both quaternion signs give the same frame."""
+    q = wp.transform_get_rotation(grasp)
+    relative = wp.quat_inverse(q) * wp.transform_get_rotation(hand)
+    along = relative[0] * axis[0] + relative[1] * axis[1] + relative[2] * axis[2]
+    angle = 2.0 * wp.atan2(along, relative[3])
+    if symmetry > 0:
+        step = 2.0 * wp.pi / float(symmetry)
+        angle = wp.round(angle / step) * step
+    return wp.transform(wp.transform_get_translation(grasp), q * wp.quat_from_axis_angle(axis, angle))
+
+
 @wp.kernel
 def compute_task_frames(
     body_q: wp.array[wp.transform],
@@ -176,7 +196,8 @@ def compute_task_frames(
     """Tool, hand, back, grasp and giver palm frames in the receiver base frame; m_MAN distances [m].
 
     Back frame: mean of the receiver's finger-base links, tool orientation. Hand frame: back frame
-    moved by ``hand_frame_offset`` in the tool frame. Grasp frame: object pose times ``grasp_in_object``.
+    moved by ``hand_frame_offset`` in the tool frame. Grasp frame: object pose times ``grasp_in_object``,
+    turned by the object's symmetry to the hand frame's nearest (``params.grasp_symmetry``; 1: as it is).
     d_ROBOTS / d_OBJ: receiver knuckle mean to giver knuckle mean / to the object centre.
     """
     w = wp.tid()
@@ -190,7 +211,10 @@ def compute_task_frames(
     tool_pose[w] = to_base * tool
     back_pose[w] = to_base * back
     hand_pose[w] = to_base * hand
-    grasp_pose[w] = to_base * obj * grasp_in_object
+    grasp = to_base * obj * grasp_in_object
+    if params.grasp_symmetry != 1:
+        grasp = nearest_symmetric_grasp(grasp, hand_pose[w], params.grasp_symmetry, params.grasp_symmetry_axis)
+    grasp_pose[w] = grasp
     giver_pose[w] = to_base * body_q[first + params.giver_palm_body]
     robots_distance[w] = wp.length(knuckles - mean_position(body_q, first, giver_knuckles))
     object_distance[w] = wp.length(knuckles - wp.transform_get_translation(obj))

@@ -114,6 +114,9 @@ class ObjectConfig:
     friction: float = 1.0
     grasp_offset: float = -0.175
     """Grasp frame origin on the long axis from the centre [m] (TASK.md §4: 0.175 m)."""
+    axial_symmetry: int = 1
+    """Turns about the long axis that map the object onto itself, as their count in one revolution: 1 none, 4 a
+    square prism, 0 every turn (a cylinder). ``task.symmetric_grasp`` lets the grasp frame take any of them."""
     giver_hand_target: dict[str, float] = field(default_factory=dict)
     """Giver hand joint targets [rad] that close the hand on this object, by joint name (others 0)."""
     giver_hand_q: dict[str, float] = field(default_factory=dict)
@@ -129,6 +132,9 @@ class ObjectConfig:
         check_object(self.name)
         if self.mass <= 0:
             raise ValueError(f"object.mass must be positive, got {self.mass}")
+        if not isinstance(self.axial_symmetry, int) or self.axial_symmetry < 0:
+            raise ValueError(f"object.axial_symmetry must be an integer >= 0 (1 none, 4 a square prism, 0 a "
+                             f"cylinder), got {self.axial_symmetry!r}")  # fmt: skip
 
 
 @dataclass(kw_only=True)

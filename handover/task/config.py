@@ -65,6 +65,11 @@ class TaskConfig:
     objects and gives 0.125 m on the 0.35 m ones, where the 0.175 m is the end face itself."""
     hand_frame_offset: tuple[float, float, float] = (0.031, 0.0, -0.0356)
     """Back frame to hand frame [m], in the tool frame."""
+    symmetric_grasp: bool = False
+    """The grasp frame turned about the object's long axis by the one of ``object.axial_symmetry``'s turns that
+    brings it nearest the hand frame's orientation, every step (beyond the paper, whose frame is fixed on the
+    object): the receiver may take a round object from any side, a square one from any face. It is the frame
+    observed, the hand and target distances' and the §9 success's."""
     drop_height: float = 0.25
     tool_min_height: float = 0.1
     tool_max_speed: float = 10.0

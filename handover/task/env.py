@@ -184,6 +184,9 @@ class HandoverEnv(VecEnv):
         p.giver_release_speed = t.giver_release_speed
         p.success_counts_as_timeout = int(t.success_counts_as_timeout)
         p.control_dt = self.cfg.sim.control_dt
+        p.grasp_symmetry = self.cfg.object.axial_symmetry if t.symmetric_grasp else 1
+        # the object's long axis (its local z) in the grasp frame
+        p.grasp_symmetry_axis = wp.quat_rotate_inv(wp.normalize(wp.quat(*t.grasp_frame_quat)), wp.vec3(0.0, 0.0, 1.0))
         return p
 
     def _observation_noise(self) -> fk.ObservationNoise:

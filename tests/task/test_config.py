@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from ._helpers import env_cfg
@@ -49,6 +50,8 @@ def test_grasp_end_inset_replaces_the_grasp_offset_on_every_object(object_name, 
         (lambda c: c["task"].update(grasp_end_inset=0.3), r"grasp_end_inset .* length of prism\), got 0\.3"),
         (lambda c: c["task"].update(grasp_end_inset="5cm"), r"got '5cm'"),
         (lambda c: c["perturbation"].update(name="shaking"), "allowed: none, moving_giver"),
+        (lambda c: c["object"].update(axial_symmetry=-1), r"object.axial_symmetry must be an integer >= 0 .*got -1"),
+        (lambda c: c["object"].update(axial_symmetry=2.5), r"object.axial_symmetry .* got 2.5"),
         (lambda c: c.pop("reward"), r"lacks the groups \['reward'\]"),
     ],
 )
@@ -59,3 +62,28 @@ def test_bad_config_fails_clearly(edit, message):
     edit(cfg)
     with pytest.raises(ValueError, match=message):
         env_config(cfg)
+
+
+@pytest.mark.parametrize(("object_name", "turns"), [("prism", 4), ("short_prism", 4), ("cylinder", 0),
+                                                     ("short_cylinder", 0)])  # fmt: skip
+def test_symmetric_grasp_takes_the_grasp_frame_by_the_objects_symmetry(object_name, turns):
+    """With ``task.symmetric_grasp`` the observed grasp frame is the object's fixed one turned about the long axis
+    by one of the object's symmetries, the one nearest the hand frame: its rotation distance to the hand never
+    exceeds the fixed frame's, its origin does not move, and the turn is a multiple of a quarter (prisms)."""
+    from scipy.spatial.transform import Rotation
+
+    from handover.task import make_env
+
+    fixed, turned = (make_env(env_cfg(num_envs=8, object_name=object_name, symmetric_grasp=s)) for s in (False, True))
+    assert (fixed._params.grasp_symmetry, turned._params.grasp_symmetry) == (1, turns)
+    views = [env.task_views() for env in (fixed, turned)]
+    np.testing.assert_allclose(views[0]["hand"].numpy(), views[1]["hand"].numpy(), atol=1e-6)  # same episodes
+    grasp_fixed, grasp_turned = (v["grasp"].numpy().astype(np.float64) for v in views)
+    np.testing.assert_allclose(grasp_turned[:, :3], grasp_fixed[:, :3], atol=1e-6)
+    assert (views[1]["hand_distance"][:, 2] <= views[0]["hand_distance"][:, 2] + 1e-5).all()
+    # the turn, in the fixed grasp frame, is about the object's long axis (the grasp frame's y)
+    turn = (Rotation.from_quat(grasp_fixed[:, 3:]).inv() * Rotation.from_quat(grasp_turned[:, 3:])).as_rotvec()
+    np.testing.assert_allclose(turn[:, [0, 2]], 0.0, atol=1e-4)
+    if turns:
+        quarters = turn[:, 1] / (np.pi / 2)
+        np.testing.assert_allclose(quarters, np.round(quarters), atol=1e-4)

@@ -2,7 +2,9 @@
 start? The evaluation's giver reset bank (seed 1000, as ``handover.evaluate`` builds it), each entry's grasp frame,
 and a converged IK solve of the receiver alone (``solve_palm_ik``: no collisions, joint limits kept) for the palm
 pose that puts the hand frame there; each of the 1,024 episodes then by the entry its giver started from
-(``outcomes.csv``'s starts against the bank's palm poses).
+(``outcomes.csv``'s starts against the bank's palm poses). Then the direction the receiver must come from: the angle
+between the grasp frame's x (the palm normal of the grasp) and the line from the receiver's start palm to the grasp
+point, and the imitation's failures by fifths of it.
 
 ``cd docs/results/2026-12-24i-h200-bonus-seeds/cpu_eval && python reach.py > reach.md``
 """
@@ -86,3 +88,22 @@ for name, rows in outcomes.items():
     cells = [f"{100 * handed_over[m].mean():.1f} % of {m.sum()}" if m.any() else "none"
              for m in (reachable, ~reachable)]  # fmt: skip
     print(f"| {name} | {cells[0]} | {cells[1]} |")
+
+# The approach: how far the palm normal of the grasp turns away from the way to the grasp point
+start_palm = tool_p
+to_grasp = goal_p - start_palm
+to_grasp /= np.linalg.norm(to_grasp, axis=1, keepdims=True)
+approach = np.degrees(np.arccos(np.clip((goal_r.apply([1.0, 0.0, 0.0]) * to_grasp).sum(axis=1), -1.0, 1.0)))[entry]
+rows = outcomes["imitation"]
+failed = np.array([r["outcome"] == "fail" for r in rows])
+no_grasp = np.array([r["ending"] == "timeout" for r in rows])
+edges = np.quantile(approach, np.linspace(0.0, 1.0, 6))
+fifth = np.clip(np.digitize(approach, edges[1:-1]), 0, 4)
+print("\nThe imitation by the angle between the grasp's palm normal and the way from the receiver's start palm to the "
+      "grasp point (fifths of the episodes):\n")
+print("| angle [deg] | episodes | fails | time-outs without a grasp |")
+print("|---|---:|---:|---:|")
+for k in range(5):
+    chosen = fifth == k
+    print(f"| {edges[k]:.0f}-{edges[k + 1]:.0f} | {chosen.sum()} | {100 * failed[chosen].mean():.1f} % | "
+          f"{100 * no_grasp[chosen].mean():.1f} % |")  # fmt: skip
