@@ -49,7 +49,7 @@ for obj in OBJECTS:
 print("\n## Endings (of 1,024)\n")
 endings = {(obj, frame): Counter(r["ending"] for r in read_rows(HERE / pattern.format(obj)))
            for obj in OBJECTS for frame, pattern in FRAMES.items()}  # fmt: skip
-names = sorted(set().union(*endings.values()), key=lambda e: -sum(c[e] for c in endings.values()))
+names = sorted(set().union(*endings.values()), key=lambda e: (-sum(c[e] for c in endings.values()), e))
 print("| ending | " + " | ".join(f"{obj}, {frame}" for obj, frame in endings) + " |")
 print("|---|" + "---:|" * len(endings))
 for name in names:

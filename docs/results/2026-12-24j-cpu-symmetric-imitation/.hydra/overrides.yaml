@@ -1,0 +1,5 @@
+- experiment=four_objects_imitation
+- sim=cpu
+- num_envs=32
+- task.symmetric_grasp=true
+- task.grasp_end_inset=0.05

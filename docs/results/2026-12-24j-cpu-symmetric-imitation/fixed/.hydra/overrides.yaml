@@ -1,0 +1,4 @@
+- experiment=four_objects_imitation
+- sim=cpu
+- num_envs=32
+- task.grasp_end_inset=0.05
