@@ -5,17 +5,13 @@ the TASK.md §3 box), then the episodes every learned actor failed and how they 
 ``cd docs/results/2026-12-24i-h200-bonus-seeds/cpu_eval && python by_start.py > by_start.md``
 """
 
-import csv
-import sys
 from collections import Counter
 from pathlib import Path
 
 import numpy as np
+from compare import RESULTS, comparison_cells, handed_over, read_rows
 
 HERE = Path(__file__).parent
-RESULTS = HERE.parents[1]
-sys.path.insert(0, str(RESULTS / "2026-12-24f-cpu-policy-update" / "first_update"))
-from paired import comparison_cells, handed_over  # noqa: E402  (the twenty-eighth session's paired.py)
 
 ACTORS = {  # name: outcomes.csv (every one of the same 1,024 episodes)
     "scripted": HERE / "ev_scripted_cylinder",
@@ -27,11 +23,6 @@ ACTORS = {  # name: outcomes.csv (every one of the same 1,024 episodes)
 LEARNED = [name for name in ACTORS if name != "scripted"]
 HALF_WIDTHS = {"dx": 0.15, "dy": 0.15, "dz": 0.15, "roll": 0.3, "pitch": 0.6, "yaw": 0.3}  # TaskConfig defaults
 BINS = 5
-
-
-def read_rows(eval_dir: Path) -> dict[tuple[int, int], dict]:
-    with open(eval_dir / "outcomes.csv", newline="") as f:
-        return {(int(r["world"]), int(r["episode"])): r for r in csv.DictReader(f)}
 
 
 rows = {name: read_rows(path) for name, path in ACTORS.items()}

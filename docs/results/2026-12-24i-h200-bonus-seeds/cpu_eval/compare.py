@@ -1,0 +1,64 @@
+"""Tables comparing evaluations of the same 1,024 held-out episodes (CPU, deterministic), from their
+``outcomes.csv`` (``outcomes.py``): episode by episode (the twenty-eighth session's exact McNemar test), on the
+starts that fail most and the others, and by ending. ``symmetric.py`` here and the thirty-first session's
+``2026-12-24j-cpu-symmetric-imitation/paired.py`` call them.
+"""
+
+import csv
+import sys
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+RESULTS = Path(__file__).parents[2]
+sys.path.insert(0, str(RESULTS / "2026-12-24f-cpu-policy-update" / "first_update"))
+from paired import comparison_cells, handed_over  # noqa: E402  (the twenty-eighth session's paired.py)
+
+HARD_PITCH, HARD_YAW = -0.36, 0.18
+"""[rad] a start is hard with the giver pitched below HARD_PITCH or yawed above HARD_YAW: a third of the box, 60 %
+of the imitation's cylinder failures (``by_start.md``)."""
+
+
+def read_rows(eval_dir: Path) -> dict[tuple[int, int], dict]:
+    with open(eval_dir / "outcomes.csv", newline="") as f:
+        return {(int(r["world"]), int(r["episode"])): r for r in csv.DictReader(f)}
+
+
+def print_paired(cells: list[tuple[str, str, str, Path, Path]]) -> None:
+    """Rows (object, earlier's name, later's name, earlier's eval dir, later's)."""
+    print("## Episode by episode (total success; lost, won: episodes only the earlier, only the later handed over)\n")
+    print("| object | earlier | later | earlier's | later's | lost | won | McNemar p |")
+    print("|---|---|---|---:|---:|---:|---:|---:|")
+    for obj, earlier, later, before, after in cells:
+        print(f"| {obj} | {earlier} | {later} | {comparison_cells(handed_over(before), handed_over(after))} |")
+
+
+def print_by_hardness(actors: dict[tuple[str, str], Path], starts: dict[str, Path]) -> None:
+    """Total and clean success of each (object, name): eval dir, on the hard starts of the object's ``starts`` eval
+    dir (one that recorded them) and the others."""
+    print("\n## Total success (clean successes in brackets) on the hard starts and the others\n")
+    print("| object | actor | hard starts | the others |")
+    print("|---|---|---:|---:|")
+    for (obj, name), eval_dir in actors.items():
+        start_rows = read_rows(starts[obj])
+        keys = sorted(start_rows)
+        hard = np.array([float(start_rows[k]["pitch"]) < HARD_PITCH or float(start_rows[k]["yaw"]) > HARD_YAW
+                         for k in keys])  # fmt: skip
+        rows = read_rows(eval_dir)
+        total = np.array([rows[k]["outcome"] != "fail" for k in keys])
+        clean = np.array([rows[k]["outcome"] == "success" for k in keys])
+        cells = [f"{100 * total[m].mean():.1f} % ({100 * clean[m].mean():.1f}) of {m.sum()}" for m in (hard, ~hard)]
+        print(f"| {obj} | {name} | {cells[0]} | {cells[1]} |")
+
+
+def print_endings(actors: dict[tuple[str, str], Path]) -> None:
+    """The endings of each (object, name): eval dir whose outcomes.csv has them."""
+    endings = {key: Counter(r["ending"] for r in read_rows(path).values()) for key, path in actors.items()
+               if "ending" in next(iter(read_rows(path).values()))}  # fmt: skip
+    names = sorted(set().union(*endings.values()), key=lambda e: (-sum(c[e] for c in endings.values()), e))
+    print("\n## Endings (of 1,024)\n")
+    print("| ending | " + " | ".join(f"{obj}, {name}" for obj, name in endings) + " |")
+    print("|---|" + "---:|" * len(endings))
+    for name in names:
+        print(f"| {name} | " + " | ".join(str(c[name]) for c in endings.values()) + " |")
