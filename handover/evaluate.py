@@ -176,7 +176,7 @@ def run_evaluation(cfg: DictConfig, run_dir: Path) -> dict:
                          "episode_length": env.max_episode_length, "worlds": worlds,
                          "speed_window_steps": thresholds.window_steps(env.cfg.sim.control_dt),
                          "gamma": gamma, "differs_from_training": differences,
-                         # the centre of the giver box, against which the records' giver_palm_start read
+                         # the centre of the giver box: the records' giver_palm_start are read against it
                          "giver_home_palm": list(env.bank.home_palm)}  # fmt: skip
     summary["episode_records"] = [{**asdict(r), "outcome": classify_episode(r, thresholds)} for r in records]
     run_dir.mkdir(parents=True, exist_ok=True)
