@@ -59,7 +59,7 @@ class Thresholds:
 
     def window_steps(self, control_dt: float) -> int:
         """``speed_window`` in whole control steps of ``control_dt`` [s], at least one."""
-        return max(1, round(self.speed_window / control_dt))
+        return ek.window_steps(self.speed_window, control_dt)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -36,6 +36,10 @@ object_max_distance: 1.0     # [m] grasp frame farther than this from the target
                              # (beyond TASK.md; knocked objects were flung tens of metres, docs/task.md)
 success_distance: 0.05       # [m] grasp frame to target
 giver_release_force: 0.0     # [N] success needs the giver-object contact force <= this
+slip_speed: 0.5              # [m/s] the object faster than this in the giver palm frame while the giver touches
+                             # it has slipped through its fingers: the evaluation's interpenetration rule
+                             # (conf/shared/thresholds.yaml) while training, /episode/slipped_success
+slip_window: 0.1             # [s] that speed's window (whole control steps), as thresholds' speed_window
 giver_release_speed: 2.0     # [rad/s] giver hand targets open at most this fast after the grasp (.inf: at once,
                              # the code); at once, the 0.25 g object spins out of the receiver's hand
 success_counts_as_timeout: false  # the code counted a success as a time-out (value bootstrapped)

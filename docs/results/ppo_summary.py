@@ -44,6 +44,7 @@ def print_summary(here: Path, runs: dict[str, Run]) -> None:
     metrics = {name: read_metrics(here / name) for name in runs}
     print_evaluations(runs, metrics)
     print_rollouts(runs, metrics)
+    print_curriculum(runs, metrics)
     print_critic(runs, metrics)
     print_updates(runs, metrics)
 
@@ -89,6 +90,26 @@ def print_rollouts(runs: dict[str, Run], metrics: dict) -> None:
                 for span in compared
             ]
             print(f"| {name} ({run.label}) | {spans} | {o} | " + " | ".join(cells) + " |")
+
+
+def print_curriculum(runs: dict[str, Run], metrics: dict) -> None:
+    """``curriculum=failure_weighted``'s estimates: the bank's mean failure rate and the draw's (the rate a reset
+    meets), which a floor of 0 would push to the hardest entries and the uniform draw keeps equal."""
+    weighted = [name for name in runs if "curriculum/failure_rate" in metrics[name]["Episode"]]
+    if not weighted:
+        return
+    print("\n## failure_weighted: the bank's mean failure rate / the draw's, % (mean over the first and last spans)\n")
+    print("| run | spans | " + " | ".join(OBJECTS) + " |")
+    print("|---|---|" + "---:|" * len(OBJECTS))
+    for name in weighted:
+        run, episodes = runs[name], metrics[name]["Episode"]
+        for span in (run.spans[0], run.spans[-1]):
+            cells = " | ".join(
+                " / ".join(f"{100 * span_mean(episodes, f'{o}/curriculum/{key}', *span):.1f}"
+                           for key in ("failure_rate", "drawn_failure_rate"))
+                for o in OBJECTS
+            )  # fmt: skip
+            print(f"| {name} ({run.label}) | {span_name(*span)} | {cells} |")
 
 
 def print_critic(runs: dict[str, Run], metrics: dict) -> None:

@@ -54,6 +54,7 @@ def _inputs(rng: np.random.Generator, n: int) -> dict[str, np.ndarray]:
         "object": rng.uniform(0, 1, n).astype(np.float32),
         "force": (rng.exponential(0.5, (n, s)) * (rng.random((n, s)) < 0.2)).astype(np.float32),
         "success": rng.random(n) < 0.05,
+        "slipped": np.zeros(n, dtype=bool),
     }
 
 
@@ -85,6 +86,7 @@ def _warp_step(cfg: RewardConfig, data: dict, device: str):
         "robots": wp.array(data["robots"], dtype=float, device=device),
         "object": wp.array(data["object"], dtype=float, device=device),
         "success": wp.array(data["success"], dtype=wp.bool, device=device),
+        "slipped": wp.array(data["slipped"], dtype=wp.bool, device=device),
         "contact": wp.zeros((n, len(SENSOR_CLASSES)), dtype=wp.bool, device=device),
         "sums": [wp.zeros(n, dtype=float, device=device) for _ in range(3)],
         "count": wp.zeros(n, dtype=wp.int32, device=device),
@@ -130,6 +132,7 @@ def _warp_step(cfg: RewardConfig, data: dict, device: str):
             contact_weight_units=b["units"],
             contact_thumb_mask=b["thumb"],
             success=b["success"],
+            slipped=b["slipped"],
             params=rparams,
             state=state,
             reward=b["reward"],
@@ -150,7 +153,7 @@ def _torch_step(cfg: RewardConfig, data: dict, device: str):
     reward = TorchReward(cfg, units, thumb, len(data["robots"]), device)
 
     def step():
-        reward.step(*poses, t["robots"], t["object"], t["force"], t["success"])
+        reward.step(*poses, t["robots"], t["object"], t["force"], t["success"], t["slipped"])
 
     sync = torch.cuda.synchronize if device.startswith("cuda") else (lambda: None)
     return step, sync

@@ -69,7 +69,7 @@ class TorchReward:
         self.success_paid &= ~mask
         self.phase = torch.where(mask, 0, self.phase).to(torch.int32)
 
-    def step(self, hand, back, grasp, target, robots_distance, object_distance, force, success):
+    def step(self, hand, back, grasp, target, robots_distance, object_distance, force, success, slipped):
         """Returns (reward (N,), terms (N, 5), hand distance (N, 3)); updates the state."""
         cfg = self.cfg
         contact = force > cfg.contact_force_threshold
@@ -95,7 +95,8 @@ class TorchReward:
         paid = grasped & (grasp_now | (not cfg.manipulation_needs_hold))
         manipulation = torch.where(paid, cfg.alpha * torch.exp(-cfg.k * d_tgt), 0.0)
         grasp_bonus = torch.where(grasped & ~self.grasp_paid, cfg.grasp_bonus, 0.0)
-        success_bonus = torch.where(success & ~self.success_paid, cfg.success_bonus, 0.0)
+        earned = ~slipped if cfg.success_bonus_needs_clean else torch.ones_like(success)
+        success_bonus = torch.where(success & ~self.success_paid & earned, cfg.success_bonus, 0.0)
 
         self.grasp_paid |= grasped
         self.success_paid |= success

@@ -112,6 +112,10 @@ class RewardConfig:
     """One-time bonus when the grasp first holds [-] (code)."""
     success_bonus: float = 300.0
     """One-time bonus on success [-] (code)."""
+    success_bonus_needs_clean: bool = False
+    """Withhold ``success_bonus`` from a success after which the object had slipped through the giver's fingers
+    (``task.slip_speed``, the evaluation's interpenetration rule), so that it pays only the handovers the
+    evaluation counts as clean (beyond the paper, which pays every success)."""
     manipulation_needs_hold: bool = False
     """Pay alpha exp(-k d_TGT) only on steps whose contacts meet the grasp condition themselves (beyond
     the paper, whose sticky grasp keeps paying it once the receiver has let go)."""
@@ -136,8 +140,9 @@ class RewardConfig:
         for name in ("psi", "mu", "beta", "k", "alpha", "grasp_bonus", "success_bonus"):
             _require_finite(name, getattr(self, name), minimum=0.0)
         _require_finite("not_maneuver_divisor", self.not_maneuver_divisor, minimum=0.0, strict=True)
-        if not isinstance(self.manipulation_needs_hold, bool):
-            raise ValueError(f"reward.manipulation_needs_hold={self.manipulation_needs_hold!r}: must be true or false")
+        for name in ("manipulation_needs_hold", "success_bonus_needs_clean"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"reward.{name}={getattr(self, name)!r}: must be true or false")
         _require_finite("grasp_threshold", self.grasp_threshold, minimum=0.0)
         weight_to_units("grasp_threshold", self.grasp_threshold)
         _require_finite("contact_force_threshold", self.contact_force_threshold, minimum=0.0)

@@ -1,4 +1,4 @@
-"""Warp kernels of the episode logic: end conditions, statistics, reset draws, the moving giver.
+"""Warp kernels of the episode logic: end conditions, the giver slip, statistics, reset draws, the moving giver.
 
 One thread per world, no host synchronisation: everything here runs inside the captured step.
 Episode statistics are summed on the device into ``log_sum`` / ``log_count`` (one slot per key of
@@ -49,6 +49,7 @@ EPISODE_LOG_KEYS = (
     "/episode/iteration_limit_steps",
     "/episode/drop_after_grasp",
     "/episode/timeout_giver_touching",
+    "/episode/slipped_success",
     "/episode/return",
     *(f"/reward/{term}" for term in REWARD_TERM_NAMES),
 )
@@ -59,8 +60,10 @@ are the episode sums of each reward term; ``contact_overflows`` and ``iteration_
 episode's physics steps that dropped contacts/constraints and that stopped unconverged at an iteration
 limit; ``drop_after_grasp`` is the share of episodes dropped once the grasp held (the rest of ``drop`` fell
 before any grasp, out of the giver's hand); ``timeout_giver_touching`` the share that timed out with the object
-held at the target and the giver still touching it (the §9 success waiting only for the release). Non-finite
-episodes count only in ``nonfinite_resets``."""
+held at the target and the giver still touching it (the §9 success waiting only for the release);
+``slipped_success`` the share that succeeded after the object slipped through the giver's fingers (``slipped`` of
+:func:`track_giver_slip`: what the evaluation calls an indetermination by interpenetration). Non-finite episodes
+count only in ``nonfinite_resets``."""
 
 LOG_FLAGS = wp.constant(0)  # success, grasp, drop, timeout, four fails, nonfinite: slots 0-8
 LOG_LENGTH = wp.constant(EPISODE_LOG_KEYS.index("/episode/length"))
@@ -70,6 +73,7 @@ LOG_OVERFLOWS = wp.constant(EPISODE_LOG_KEYS.index("/episode/contact_overflows")
 LOG_ITERATION_LIMITS = wp.constant(EPISODE_LOG_KEYS.index("/episode/iteration_limit_steps"))
 LOG_DROP_AFTER_GRASP = wp.constant(EPISODE_LOG_KEYS.index("/episode/drop_after_grasp"))
 LOG_TIMEOUT_GIVER_TOUCHING = wp.constant(EPISODE_LOG_KEYS.index("/episode/timeout_giver_touching"))
+LOG_SLIPPED_SUCCESS = wp.constant(EPISODE_LOG_KEYS.index("/episode/slipped_success"))
 LOG_RETURN = wp.constant(EPISODE_LOG_KEYS.index("/episode/return"))
 LOG_TERMS = wp.constant(LOG_RETURN + 1)
 
@@ -90,6 +94,54 @@ def world_is_finite(body_q: wp.array[wp.transform], body_qd: wp.array[wp.spatial
     return True
 
 
+def window_steps(window: float, control_dt: float) -> int:
+    """A speed's window [s] in whole control steps of ``control_dt`` [s], at least one."""
+    return max(1, round(window / control_dt))
+
+
+@wp.func
+def object_in_giver_palm(body_q: wp.array[wp.transform], w: int, params: TaskParams) -> wp.vec3:
+    """The object centre of world ``w`` in its giver palm frame [m]."""
+    first = w * params.bodies_per_world
+    palm, obj = body_q[first + params.giver_palm_body], body_q[first + params.object_body]
+    return wp.transform_point(wp.transform_inverse(palm), wp.transform_get_translation(obj))
+
+
+@wp.func
+def track_giver_slip(body_q: wp.array[wp.transform], giver_object_force: wp.array[float], step: wp.int64, w: int,
+                     params: TaskParams, slip_history: wp.array2d[wp.vec3], slipped: wp.array[wp.bool]):  # fmt: skip
+    """The evaluation's interpenetration rule (handover.evaluation) while training: on step ``step`` of the
+    episode, the object's displacement in the giver palm frame over the last ``W = slip_history.shape[0]`` steps,
+    divided by their duration, above ``params.slip_speed`` while the giver touches it sets ``slipped``.
+    ``slip_history[step % W, w]`` holds the position W steps ago (the reset state's for the first W steps)."""
+    now = object_in_giver_palm(body_q, w, params)
+    window = slip_history.shape[0]
+    slot = int(step % wp.int64(window))
+    speed = wp.length(now - slip_history[slot, w]) / (float(window) * params.control_dt)
+    if giver_object_force[w] > params.giver_release_force and speed > params.slip_speed:
+        slipped[w] = True
+    slip_history[slot, w] = now
+
+
+@wp.kernel
+def reset_giver_slip(
+    reset_mask: wp.array[wp.bool],
+    body_q: wp.array[wp.transform],
+    params: TaskParams,
+    # outputs
+    slip_history: wp.array2d[wp.vec3],
+    slipped: wp.array[wp.bool],
+):
+    """Start :func:`track_giver_slip`'s window at the reset state of the worlds in ``reset_mask``."""
+    w = wp.tid()
+    if not reset_mask[w]:
+        return
+    now = object_in_giver_palm(body_q, w, params)
+    for k in range(slip_history.shape[0]):
+        slip_history[k, w] = now
+    slipped[w] = False
+
+
 @wp.kernel
 def update_episode_end(
     body_q: wp.array[wp.transform],
@@ -103,17 +155,21 @@ def update_episode_end(
     params: TaskParams,
     # state, read and updated
     episode_length: wp.array[wp.int64],
+    slip_history: wp.array2d[wp.vec3],
+    slipped: wp.array[wp.bool],
     # outputs
     success: wp.array[wp.bool],
     outcome: wp.array[wp.int32],
 ):
-    """Count the step and set the outcome bits: TASK.md §9 endings, non-finite state, grasp held."""
+    """Count the step, track the giver slip and set the outcome bits: TASK.md §9 endings, non-finite state, grasp
+    held."""
     w = wp.tid()
     episode_length[w] = episode_length[w] + wp.int64(1)
     success[w] = False
     if not world_is_finite(body_q, body_qd, joint_q, w, params):
         outcome[w] = OUTCOME_NONFINITE
         return
+    track_giver_slip(body_q, giver_object_force, episode_length[w], w, params, slip_history, slipped)
     first = w * params.bodies_per_world
     tool = body_q[first + params.tool_body]
     out = int(0)  # noqa: UP018, RUF046
@@ -158,6 +214,7 @@ def record_episode_end(
     overflow_count: wp.array[wp.int32],
     iteration_limit_count: wp.array[wp.int32],
     params: TaskParams,
+    slipped: wp.array[wp.bool],
     # state, read and updated
     reward: wp.array[float],
     episode_terms: wp.array2d[float],
@@ -203,6 +260,8 @@ def record_episode_end(
                            and giver_object_force[w] > params.giver_release_force)  # fmt: skip
         log_value(log_sum, log_count, LOG_TIMEOUT_GIVER_TOUCHING,
                   wp.where(timed_out and grasped[w] and release_missing, 1.0, 0.0))  # fmt: skip
+        log_value(log_sum, log_count, LOG_SLIPPED_SUCCESS,
+                  wp.where((out & OUTCOME_SUCCESS) != 0 and slipped[w], 1.0, 0.0))  # fmt: skip
         log_value(log_sum, log_count, LOG_FLAGS + 4, wp.where((out & OUTCOME_TOOL_LOW) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 5, wp.where((out & OUTCOME_TOOL_FAST) != 0, 1.0, 0.0))
         log_value(log_sum, log_count, LOG_FLAGS + 6, wp.where((out & OUTCOME_RECEIVER_GROUND) != 0, 1.0, 0.0))
@@ -384,14 +443,16 @@ def move_giver_target(
     )
 
 
-def launch_update_episode_end(*, scene, target_distance, grasp_now, grasped, params, episode_length, success,
+def launch_update_episode_end(*, scene, target_distance, grasp_now, grasped, params, episode, success,
                               outcome) -> None:  # fmt: skip
-    """Launch :func:`update_episode_end` on the state and contact sums of a ``HandoverScene``."""
+    """Launch :func:`update_episode_end` on the state and contact sums of a ``HandoverScene``; ``episode``: the
+    ``EpisodeState`` (its length and slip are updated)."""
     wp.launch(
         update_episode_end,
         dim=outcome.shape[0],
         inputs=[scene.state.body_q, scene.state.body_qd, scene.state.joint_q, target_distance, grasp_now, grasped,
-                scene.giver_object_force, scene.receiver_ground_force, params, episode_length],
+                scene.giver_object_force, scene.receiver_ground_force, params, episode.length, episode.slip_history,
+                episode.slipped],
         outputs=[success, outcome],
         device=outcome.device,
     )
@@ -405,10 +466,17 @@ def launch_record_episode_end(*, outcome, terms, grasped, hand_distance, target_
         record_episode_end,
         dim=outcome.shape[0],
         inputs=[outcome, terms, grasped, hand_distance, target_distance, giver_object_force, overflow_count,
-                iteration_limit_count, params, reward, episode.terms, episode.grasp_step, episode.length],
+                iteration_limit_count, params, episode.slipped, reward, episode.terms, episode.grasp_step,
+                episode.length],
         outputs=[dones, time_outs, reset_mask, log_sum, log_count],
         device=outcome.device,
     )
+
+
+def launch_reset_giver_slip(*, reset_mask, body_q, params, episode) -> None:
+    """Launch :func:`reset_giver_slip` on the ``EpisodeState``'s slip, after the scene's reset."""
+    wp.launch(reset_giver_slip, dim=reset_mask.shape[0], inputs=[reset_mask, body_q, params],
+              outputs=[episode.slip_history, episode.slipped], device=reset_mask.device)  # fmt: skip
 
 
 def launch_count_bank_endings(*, reset_mask, outcome, bank_index, bank_endings) -> None:

@@ -10,7 +10,8 @@ Per policy step and world (current step's poses and contacts; the authors' code 
 * before the grasp: r = m eta exp(-k d) [/ not_maneuver_divisor when m_MAN is false] + c . w_c;
 * after the grasp:  r = alpha exp(-k d_TGT) + c . w_c; with ``manipulation_needs_hold`` the first
   term only on steps whose own contacts meet the grasp condition (beyond the paper);
-* ``success_bonus`` once per episode, on the first step whose ``success`` flag is set.
+* ``success_bonus`` once per episode, on the first step whose ``success`` flag is set; with
+  ``success_bonus_needs_clean`` not if the object has ``slipped`` through the giver's fingers (beyond the paper).
 
 The reward is the sum of the terms in :data:`REWARD_TERM_NAMES`, written per world. The kernel
 owns a :class:`RewardState`; reset it for finished worlds with :func:`launch_reset_reward_state`,
@@ -62,6 +63,8 @@ class RewardParams:
     """Divisor of the approach term when m_MAN is false [-]."""
     manipulation_needs_hold: wp.int32
     """1: the manipulation term only on steps that meet the grasp condition themselves."""
+    success_bonus_needs_clean: wp.int32
+    """1: no success bonus for a success after a slip."""
     grasp_threshold_units: wp.int32
     """Grasp threshold on the non-thumb weighted contact sum, in micro-units."""
 
@@ -75,6 +78,7 @@ def reward_params_from_config(cfg: RewardConfig) -> RewardParams:
     params.success_bonus = cfg.success_bonus
     params.not_maneuver_divisor = cfg.not_maneuver_divisor
     params.manipulation_needs_hold = int(cfg.manipulation_needs_hold)
+    params.success_bonus_needs_clean = int(cfg.success_bonus_needs_clean)
     params.grasp_threshold_units = cfg.grasp_threshold_units
     return params
 
@@ -117,6 +121,7 @@ def compute_handover_reward(
     contact_weight_units: wp.array[wp.int32],
     contact_thumb_mask: wp.array[wp.bool],
     success: wp.array[wp.bool],
+    slipped: wp.array[wp.bool],
     params: RewardParams,
     # state, read and updated in place
     prev_distance: wp.array[float],
@@ -160,7 +165,8 @@ def compute_handover_reward(
         grasp_bonus_paid[i] = True
     success_term = 0.0
     if success[i] and not success_bonus_paid[i]:
-        success_term = params.success_bonus
+        if params.success_bonus_needs_clean == 0 or not slipped[i]:
+            success_term = params.success_bonus
         success_bonus_paid[i] = True
 
     current_phase = PHASE_MANEUVER
@@ -215,6 +221,7 @@ def launch_compute_handover_reward(
     contact_weight_units: wp.array,
     contact_thumb_mask: wp.array,
     success: wp.array,
+    slipped: wp.array,
     params: RewardParams,
     state: RewardState,
     reward: wp.array,
@@ -233,6 +240,8 @@ def launch_compute_handover_reward(
         contact_weight_units: sensor weights in micro-units, int32, shape (S,).
         contact_thumb_mask: true for thumb sensors, bool, shape (S,).
         success: handover success this step (TASK.md §9), bool, shape (world_count,).
+        slipped: the object slipped through the giver's fingers this episode, bool, shape (world_count,)
+            (``handover.kernels.episode.track_giver_slip``).
         params: from :func:`reward_params_from_config`.
         state: per-world :class:`RewardState`, read and written.
         reward: output reward [-], float32, shape (world_count,).
@@ -251,6 +260,7 @@ def launch_compute_handover_reward(
             contact_weight_units,
             contact_thumb_mask,
             success,
+            slipped,
             params,
             state.prev_distance,
             state.grasped,

@@ -40,6 +40,8 @@ class TaskParams:
     """[m] grasp frame to target beyond which the object is lost."""
     success_distance: wp.float32
     giver_release_force: wp.float32
+    slip_speed: wp.float32
+    """[m/s] the object faster than this in the giver palm frame, while the giver touches it, slipped."""
     giver_release_speed: wp.float32
     """[rad/s] giver hand joint targets move to open at most this fast once grasped (inf: at once)."""
     success_counts_as_timeout: wp.int32

@@ -104,15 +104,22 @@ class EpisodeState:
     """Episodes started, int32: with the world index it seeds the reset draw."""
     bank_index: wp.array
     """Reset bank entry of the current episode, int32."""
+    slip_history: wp.array
+    """The object centre in the giver palm frame over the last ``slip_window_steps`` steps, ``wp.vec3``, shape
+    (slip_window_steps, N) (``handover.kernels.episode.track_giver_slip``)."""
+    slipped: wp.array
+    """The object has slipped through the giver's fingers this episode, bool."""
 
     @classmethod
-    def allocate(cls, n: int, terms: int, device) -> EpisodeState:
+    def allocate(cls, n: int, terms: int, device, *, slip_window_steps: int) -> EpisodeState:
         return cls(
             length=wp.zeros(n, dtype=wp.int64, device=device),
             terms=wp.zeros((n, terms), dtype=wp.float32, device=device),
             grasp_step=wp.full(n, -1, dtype=wp.int32, device=device),
             count=wp.zeros(n, dtype=wp.int32, device=device),
             bank_index=wp.zeros(n, dtype=wp.int32, device=device),
+            slip_history=wp.zeros((slip_window_steps, n), dtype=wp.vec3, device=device),
+            slipped=wp.zeros(n, dtype=wp.bool, device=device),
         )
 
 

@@ -77,6 +77,13 @@ class TaskConfig:
     """[m] the grasp frame farther than this from the target ends the episode: object lost (beyond §9)."""
     success_distance: float = 0.05
     giver_release_force: float = 0.0
+    slip_speed: float = 0.5
+    """[m/s] an object faster than this in the giver palm frame while the giver touches it (force above
+    ``giver_release_force``) has slipped through the giver's fingers: the evaluation's interpenetration rule
+    (``thresholds.interpenetration_speed``) measured while training, for ``/episode/slipped_success`` and
+    ``reward.success_bonus_needs_clean``."""
+    slip_window: float = 0.1
+    """[s] that speed is the displacement over this window (whole control steps), as ``thresholds.speed_window``."""
     giver_release_speed: float = 2.0
     """[rad/s] the giver hand opens with its targets moving at most this fast (inf: at once, the code)."""
     success_counts_as_timeout: bool = False
@@ -109,6 +116,10 @@ class TaskConfig:
             raise ValueError(f"task.log_interval must be null or a positive integer, got {self.log_interval!r}")
         _require_positive("giver_release_speed", self.giver_release_speed, "rad/s", "at once")
         _require_positive("object_max_distance", self.object_max_distance, "m", "never lost")
+        _require_positive("slip_speed", self.slip_speed, "m/s", "never slipped")
+        if isinstance(self.slip_window, bool) or not isinstance(self.slip_window, int | float) or not (
+                0 < self.slip_window < math.inf):  # fmt: skip
+            raise ValueError(f"task.slip_window must be a finite number > 0 [s], got {self.slip_window!r}")
         if not math.isclose(math.hypot(*self.grasp_frame_quat), 1.0, abs_tol=1e-4):
             raise ValueError(f"task.grasp_frame_quat must be a unit quaternion, got {self.grasp_frame_quat}")
 

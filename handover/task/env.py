@@ -125,7 +125,8 @@ class HandoverEnv(VecEnv):
         self._grasp_now = wp.zeros(n, dtype=wp.bool, device=dev)
         self._reward_state = create_reward_state(n, dev)
         self._frames = TaskFrames.allocate(n, dev)
-        self._episode = EpisodeState.allocate(n, len(REWARD_TERM_NAMES), dev)
+        slip_window_steps = ek.window_steps(cfg.task.slip_window, cfg.sim.control_dt)
+        self._episode = EpisodeState.allocate(n, len(REWARD_TERM_NAMES), dev, slip_window_steps=slip_window_steps)
         self._giver = GiverMotion.allocate(n, len(scene.giver.arm_coords), dev)
         self._tool_target = wp.zeros(n, dtype=wp.transform, device=dev)
         self._jacobian = wp.zeros((n, 6, len(scene.receiver.arm_coords)), dtype=wp.float32, device=dev)
@@ -181,6 +182,7 @@ class HandoverEnv(VecEnv):
         p.drop_height, p.tool_min_height, p.tool_max_speed = t.drop_height, t.tool_min_height, t.tool_max_speed
         p.object_max_distance = t.object_max_distance
         p.success_distance, p.giver_release_force = t.success_distance, t.giver_release_force
+        p.slip_speed = t.slip_speed
         p.giver_release_speed = t.giver_release_speed
         p.success_counts_as_timeout = int(t.success_counts_as_timeout)
         p.control_dt = self.cfg.sim.control_dt
@@ -268,13 +270,13 @@ class HandoverEnv(VecEnv):
         )  # fmt: skip
         ek.launch_update_episode_end(
             scene=scene, target_distance=f.target_distance, grasp_now=self._grasp_now, grasped=rs.grasped,
-            params=self._params, episode_length=self._episode.length, success=self._success, outcome=self._outcome,
+            params=self._params, episode=self._episode, success=self._success, outcome=self._outcome,
         )  # fmt: skip
         launch_compute_handover_reward(
             hand_distance=f.hand_distance, back_distance=f.back_distance, target_distance=f.target_distance,
             robots_distance=f.robots_distance, object_distance=f.object_distance, contact=self._contact,
             contact_weight_units=self._contact_units, contact_thumb_mask=self._contact_thumb, success=self._success,
-            params=self._reward_params, state=rs, reward=self._reward, terms=self._terms,
+            slipped=self._episode.slipped, params=self._reward_params, state=rs, reward=self._reward, terms=self._terms,
         )  # fmt: skip
         ek.launch_record_episode_end(
             outcome=self._outcome, terms=self._terms, grasped=rs.grasped, hand_distance=f.hand_distance,
@@ -308,6 +310,8 @@ class HandoverEnv(VecEnv):
         self._evaluate_frames()
         f = self._frames
         launch_reset_reward_state(mask=scene.reset_mask, hand_distance=f.hand_distance, state=self._reward_state)
+        ek.launch_reset_giver_slip(reset_mask=scene.reset_mask, body_q=scene.state.body_q, params=self._params,
+                                   episode=self._episode)  # fmt: skip
         self._compute_policy_observations(self._noise, self._policy_obs)
         if self._critic_obs is not None:
             fk.launch_compute_critic_observations(
@@ -530,6 +534,6 @@ class HandoverEnv(VecEnv):
                   "hand_distance": f.hand_distance, "target_distance": f.target_distance, "grasped": rs.grasped,
                   "phase": rs.phase, "outcome": self._outcome, "giver_target": self._giver.target,
                   "bank_index": self._episode.bank_index, "episode_count": self._episode.count,
-                  "grasp_step": self._episode.grasp_step,
+                  "grasp_step": self._episode.grasp_step, "slipped": self._episode.slipped,
                   "contact": self._contact}  # fmt: skip
         return {name: wp.to_torch(a) for name, a in arrays.items()}

@@ -57,7 +57,7 @@ class RewardHarness:
     def _arr(self, x, dtype) -> wp.array:
         return wp.array(np.broadcast_to(np.asarray(x), (self.n,)).copy(), dtype=dtype, device=self.device)
 
-    def step(self, *, d, d_back, d_tgt=1.0, d_robots=1.0, d_obj=0.5, contact=None, success=False):
+    def step(self, *, d, d_back, d_tgt=1.0, d_robots=1.0, d_obj=0.5, contact=None, success=False, slipped=False):
         if contact is None:
             contact = np.zeros((self.n, len(ALLEGRO_LAYOUT)), dtype=bool)
         launch_compute_handover_reward(
@@ -70,6 +70,7 @@ class RewardHarness:
             contact_weight_units=self.units,
             contact_thumb_mask=self.thumb_mask,
             success=self._arr(success, wp.bool),
+            slipped=self._arr(slipped, wp.bool),
             params=self.params,
             state=self.state,
             reward=self.reward,
@@ -107,11 +108,11 @@ def random_config(rng) -> RewardConfig:
     )
 
 
-@pytest.mark.parametrize("needs_hold", [False, True])
-def test_random_steps_match_reference(rng, device, needs_hold):
+@pytest.mark.parametrize(("needs_hold", "needs_clean"), [(False, False), (True, False), (False, True)])
+def test_random_steps_match_reference(rng, device, needs_hold, needs_clean):
     """Chain three steps of random inputs from a random state; compare everything with the reference."""
     n = 1024
-    cfg = replace(random_config(rng), manipulation_needs_hold=needs_hold)
+    cfg = replace(random_config(rng), manipulation_needs_hold=needs_hold, success_bonus_needs_clean=needs_clean)
     h = RewardHarness(n, cfg, device)
     s = len(ALLEGRO_LAYOUT)
     state0 = {
@@ -136,6 +137,7 @@ def test_random_steps_match_reference(rng, device, needs_hold):
             "d_obj": rng.uniform(0, 1, n).astype(np.float32),
             "contact": rng.random((n, s)) < 0.15,
             "success": rng.random(n) < 0.1,
+            "slipped": rng.random(n) < 0.5,
         }
         reward, terms = h.step(**inputs)
         for i in range(n):
@@ -250,6 +252,18 @@ def test_success_bonus_paid_once(device):
         for s in (False, True, True, False, True)
     ]
     assert paid == [0.0, 300.0, 0.0, 0.0, 0.0]
+
+
+@pytest.mark.parametrize("needs_clean", [False, True])
+def test_success_bonus_needs_clean_withholds_it_after_a_slip(device, needs_clean):
+    """World 0 succeeds cleanly, world 1 after a slip: with ``success_bonus_needs_clean`` only world 0 is paid,
+    and neither is paid on a later success step (the bonus counts as settled)."""
+    h = RewardHarness(2, replace(RewardConfig(), success_bonus_needs_clean=needs_clean), device)
+    h.reset(True, 1.0)
+    grip = contacts_of("thumb", "proximal", world_count=2)
+    paid = [h.step(d=0.3, d_back=0.4, contact=grip, success=s, slipped=[False, True])[1][:, TERM["success_bonus"]]
+            for s in (False, True, True)]  # fmt: skip
+    np.testing.assert_array_equal(paid, [[0.0, 0.0], [300.0, 0.0 if needs_clean else 300.0], [0.0, 0.0]])
 
 
 def test_first_step_after_reset_compares_with_reset_distance(device):

@@ -46,6 +46,7 @@ def test_defaults_are_the_task_values():
         ({"not_maneuver_divisor": 0.0}, ["not_maneuver_divisor=0.0", "> 0"]),
         ({"alpha": float("nan")}, ["alpha=nan", "finite"]),
         ({"manipulation_needs_hold": "yes"}, ["manipulation_needs_hold='yes'", "true or false"]),
+        ({"success_bonus_needs_clean": 1}, ["success_bonus_needs_clean=1", "true or false"]),
         ({"psi": "2.1"}, ["psi='2.1'", "finite number"]),
         ({"grasp_threshold": 0.4000001}, ["grasp_threshold=0.4000001", "multiple of 1e-6"]),
         ({"contact_weights": {"palm": -0.4}}, ["contact_weights.palm=-0.4"]),

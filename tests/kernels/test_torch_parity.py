@@ -16,11 +16,11 @@ from ._helpers import ALLEGRO_LAYOUT, random_poses
 from .test_graph_safety import make_buffers, step
 
 
-@pytest.mark.parametrize("needs_hold", [False, True])
+@pytest.mark.parametrize(("needs_hold", "needs_clean"), [(False, False), (True, False), (False, True)])
 @pytest.mark.parametrize("distance", ["dq", "euler", "matrix"])
-def test_torch_reward_matches_warp(distance, needs_hold, rng):
+def test_torch_reward_matches_warp(distance, needs_hold, needs_clean, rng):
     """Two steps with a masked reset in between: rewards, terms and state agree to float32 precision."""
-    cfg = RewardConfig(distance=distance, manipulation_needs_hold=needs_hold)
+    cfg = RewardConfig(distance=distance, manipulation_needs_hold=needs_hold, success_bonus_needs_clean=needs_clean)
     n = 1024
     b = make_buffers(rng, n, "cpu")
     b["dparams"], b["rparams"] = distance_params_from_config(cfg), reward_params_from_config(cfg)
@@ -31,7 +31,7 @@ def test_torch_reward_matches_warp(distance, needs_hold, rng):
     units, thumb = contact_layout(cfg, ALLEGRO_LAYOUT)
     ref = TorchReward(cfg, units, thumb, n, "cpu")
     poses = [(torch.tensor(p.numpy()[:, :3]), torch.tensor(p.numpy()[:, 3:])) for p in b["poses"]]
-    args = [torch.tensor(b[k].numpy()) for k in ("robots", "object", "force", "success")]
+    args = [torch.tensor(b[k].numpy()) for k in ("robots", "object", "force", "success", "slipped")]
 
     for _ in range(2):
         step(b, cfg)

@@ -28,11 +28,11 @@ def reset(state: WorldState, distance: float) -> WorldState:
     return WorldState(prev_distance=distance)
 
 
-def step(state: WorldState, *, d, d_back, d_tgt, d_robots, d_obj, contact, weights, thumb, success, cfg):
+def step(state: WorldState, *, d, d_back, d_tgt, d_robots, d_obj, contact, weights, thumb, success, slipped, cfg):
     """Return (reward, terms dict, new state) for one world.
 
     ``cfg`` needs k, alpha, grasp_bonus, success_bonus, not_maneuver_divisor, grasp_threshold,
-    manipulation_needs_hold.
+    manipulation_needs_hold, success_bonus_needs_clean.
     """
     active = [bool(c) for c in contact]
     count = sum(active)
@@ -62,7 +62,8 @@ def step(state: WorldState, *, d, d_back, d_tgt, d_robots, d_obj, contact, weigh
         paid_grasp = True
     paid_success = state.success_bonus_paid
     if success and not paid_success:
-        terms["success_bonus"] = cfg.success_bonus
+        if not (cfg.success_bonus_needs_clean and slipped):
+            terms["success_bonus"] = cfg.success_bonus
         paid_success = True
 
     if grasped:

@@ -21,6 +21,18 @@ def test_defaults_mirror_the_yaml():
     assert TaskConfig.__dataclass_fields__.keys() >= set(env_cfg()["task"])
 
 
+def test_the_training_slip_is_the_evaluations_interpenetration():
+    """task.slip_speed and slip_window default to the thresholds the evaluation judges by."""
+    from omegaconf import OmegaConf
+
+    from handover.sim.config import compose_config
+    from handover.task import env_config
+
+    thresholds = OmegaConf.to_container(compose_config([]).eval.thresholds)
+    task = env_config(env_cfg()).task
+    assert (task.slip_speed, task.slip_window) == (thresholds["interpenetration_speed"], thresholds["speed_window"])
+
+
 @pytest.mark.parametrize(
     ("object_name", "offset"),
     [("prism", -0.175), ("cylinder", -0.175), ("short_prism", -0.125), ("short_cylinder", -0.125)],
@@ -49,6 +61,9 @@ def test_grasp_end_inset_replaces_the_grasp_offset_on_every_object(object_name, 
         (lambda c: c["task"].update(grasp_end_inset=-0.01), r"null or a number in \[0, 0\.225\]"),
         (lambda c: c["task"].update(grasp_end_inset=0.3), r"grasp_end_inset .* length of prism\), got 0\.3"),
         (lambda c: c["task"].update(grasp_end_inset="5cm"), r"got '5cm'"),
+        (lambda c: c["task"].update(slip_speed=0.0), r"slip_speed must be a number > 0 \[m/s\] \(inf: never slipped"),
+        (lambda c: c["task"].update(slip_window=float("inf")), r"slip_window must be a finite .* got inf"),
+        (lambda c: c["task"].update(slip_window="0.1"), r"slip_window .* got '0\.1'"),
         (lambda c: c["perturbation"].update(name="shaking"), "allowed: none, moving_giver"),
         (lambda c: c["object"].update(axial_symmetry=-1), r"object.axial_symmetry must be an integer >= 0 .*got -1"),
         (lambda c: c["object"].update(axial_symmetry=2.5), r"object.axial_symmetry .* got 2.5"),

@@ -95,7 +95,8 @@ def test_time_out_resets_only_that_world(env):
 
 @pytest.mark.parametrize("success_counts_as_timeout", [False, True])
 def test_episode_statistics_split_drops_before_and_after_the_grasp(env, success_counts_as_timeout):
-    """The ending flags of four crafted episodes: dropped before the grasp, dropped after it, success, time-out.
+    """The ending flags of four crafted episodes: dropped before the grasp, dropped after it, success (slipped),
+    time-out.
 
     A success is bootstrapped like a time-out only when `task.success_counts_as_timeout` asks for it.
     """
@@ -107,7 +108,8 @@ def test_episode_statistics_split_drops_before_and_after_the_grasp(env, success_
 
     outcome = ints([ek.OUTCOME_DROP, ek.OUTCOME_DROP | ek.OUTCOME_GRASPED, ek.OUTCOME_SUCCESS | ek.OUTCOME_GRASPED,
                     ek.OUTCOME_TIMEOUT])  # fmt: skip
-    episode = EpisodeState.allocate(WORLDS, len(ek.REWARD_TERM_NAMES), "cpu")
+    episode = EpisodeState.allocate(WORLDS, len(ek.REWARD_TERM_NAMES), "cpu", slip_window_steps=1)
+    episode.slipped.assign([True, False, True, False])  # a slipped drop is no slipped success
     log_sum, log_count = (wp.zeros(len(ek.EPISODE_LOG_KEYS), dtype=wp.float32) for _ in range(2))
     dones, time_outs = wp.zeros(WORLDS, dtype=wp.int64), wp.zeros(WORLDS, dtype=wp.bool)
     params = copy.copy(env._params)  # the env's own struct stays as it was built
@@ -124,7 +126,7 @@ def test_episode_statistics_split_drops_before_and_after_the_grasp(env, success_
     assert time_outs.numpy().tolist() == [False, False, success_counts_as_timeout, True]
     rates = dict(zip(ek.EPISODE_LOG_KEYS, log_sum.numpy() / log_count.numpy(), strict=True))
     expected = {"drop": 0.5, "drop_after_grasp": 0.25, "grasp": 0.5, "success": 0.25, "timeout": 0.25,
-                "timeout_giver_touching": 0.0}  # fmt: skip
+                "timeout_giver_touching": 0.0, "slipped_success": 0.25}  # fmt: skip
     assert {key: rates[f"/episode/{key}"] for key in expected} == expected
 
 
@@ -149,7 +151,7 @@ def test_episode_statistics_tell_a_time_out_at_the_target_with_the_giver_touchin
         giver_object_force=wp.array([release + 0.3, release + 0.3, release + 0.3, release], dtype=wp.float32),
         overflow_count=wp.zeros(WORLDS, dtype=wp.int32), iteration_limit_count=wp.zeros(WORLDS, dtype=wp.int32),
         params=params, reward=wp.zeros(WORLDS, dtype=wp.float32),
-        episode=EpisodeState.allocate(WORLDS, len(ek.REWARD_TERM_NAMES), "cpu"),
+        episode=EpisodeState.allocate(WORLDS, len(ek.REWARD_TERM_NAMES), "cpu", slip_window_steps=1),
         dones=wp.zeros(WORLDS, dtype=wp.int64), time_outs=wp.zeros(WORLDS, dtype=wp.bool),
         reset_mask=wp.zeros(WORLDS, dtype=wp.bool), log_sum=log_sum, log_count=log_count,
     )  # fmt: skip
