@@ -16,6 +16,8 @@ ROLLOUT_COLUMNS = {  # Episode channel key: (column name, scale of the logged va
     "drop_after_grasp": ("drop after grasp %", 100, 1),
     "length": ("length s", 1, 2),
 }
+SLIPPED_COLUMN = {"slipped_success": ("slipped success %", 100, 1)}
+"""Logged since the thirty-second session (the training's indeterminations): a column when every run has it."""
 UPDATE_COLUMNS = ("surrogate_gain", "clipped_surrogate_gain", "clip_fraction", "approx_kl")
 
 
@@ -77,7 +79,9 @@ def print_evaluations(runs: dict[str, Run], metrics: dict) -> None:
 
 def print_rollouts(runs: dict[str, Run], metrics: dict) -> None:
     print("\n## Training rollouts (actions sampled), mean over the run's first and last spans\n")
-    header = [f"{column} {which}" for column, _, _ in ROLLOUT_COLUMNS.values() for which in ("first", "last")]
+    logged = all(f"{OBJECTS[0]}/episode/slipped_success" in metrics[name]["Episode"] for name in runs)
+    columns = {**ROLLOUT_COLUMNS, **SLIPPED_COLUMN} if logged else ROLLOUT_COLUMNS
+    header = [f"{column} {which}" for column, _, _ in columns.values() for which in ("first", "last")]
     print("| run | spans | object | " + " | ".join(header) + " |")
     print("|---|---|---|" + "---:|" * len(header))
     for name, run in runs.items():
@@ -86,7 +90,7 @@ def print_rollouts(runs: dict[str, Run], metrics: dict) -> None:
         for o in OBJECTS:
             cells = [
                 f"{scale * span_mean(episodes, f'{o}/episode/{key}', *span):.{decimals}f}"
-                for key, (_, scale, decimals) in ROLLOUT_COLUMNS.items()
+                for key, (_, scale, decimals) in columns.items()
                 for span in compared
             ]
             print(f"| {name} ({run.label}) | {spans} | {o} | " + " | ".join(cells) + " |")
