@@ -42,6 +42,12 @@ def span_name(lo: int, hi: int) -> str:
     return f"{lo}-{hi - 1}"
 
 
+def print_object_header(leading: dict[str, str]) -> None:
+    """A table's header: the ``leading`` columns (name: Markdown alignment), then one right-aligned per object."""
+    print("| " + " | ".join([*leading, *OBJECTS]) + " |")
+    print("|" + "".join(f"{align}|" for align in leading.values()) + "---:|" * len(OBJECTS))
+
+
 def print_summary(here: Path, runs: dict[str, Run]) -> None:
     metrics = {name: read_metrics(here / name) for name in runs}
     print_evaluations(runs, metrics)
@@ -53,8 +59,7 @@ def print_summary(here: Path, runs: dict[str, Run]) -> None:
 
 def print_evaluations(runs: dict[str, Run], metrics: dict) -> None:
     print("## Held-out total success, indetermination in brackets (1,024 episodes per object, the actor's mean)\n")
-    print("| run | iteration | env steps | " + " | ".join(OBJECTS) + " |")
-    print("|---|---:|---:|" + "---:|" * len(OBJECTS))
+    print_object_header({"run": "---", "iteration": "---:", "env steps": "---:"})
     for name, run in runs.items():
         evals = metrics[name]["Eval"]
         for i, iteration in enumerate(evals["iteration"]):
@@ -68,8 +73,7 @@ def print_evaluations(runs: dict[str, Run], metrics: dict) -> None:
     if not with_speed:
         return
     print("\n## The successes' 90th-percentile largest speed in the giver palm frame [m/s] (same evaluations)\n")
-    print("| run | iteration | " + " | ".join(OBJECTS) + " |")
-    print("|---|---:|" + "---:|" * len(OBJECTS))
+    print_object_header({"run": "---", "iteration": "---:"})
     for name in with_speed:
         evals = metrics[name]["Eval"]
         for i, iteration in enumerate(evals["iteration"]):
@@ -103,8 +107,7 @@ def print_curriculum(runs: dict[str, Run], metrics: dict) -> None:
     if not weighted:
         return
     print("\n## failure_weighted: the bank's mean failure rate / the draw's, % (mean over the first and last spans)\n")
-    print("| run | spans | " + " | ".join(OBJECTS) + " |")
-    print("|---|---|" + "---:|" * len(OBJECTS))
+    print_object_header({"run": "---", "spans": "---"})
     for name in weighted:
         run, episodes = runs[name], metrics[name]["Episode"]
         for span in (run.spans[0], run.spans[-1]):
