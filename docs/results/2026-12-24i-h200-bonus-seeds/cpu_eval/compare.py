@@ -25,13 +25,21 @@ def read_rows(eval_dir: Path) -> dict[tuple[int, int], dict]:
         return {(int(r["world"]), int(r["episode"])): r for r in csv.DictReader(f)}
 
 
-def print_paired(cells: list[tuple[str, str, str, Path, Path]]) -> None:
-    """Rows (object, earlier's name, later's name, earlier's eval dir, later's)."""
-    print("## Episode by episode (total success; lost, won: episodes only the earlier, only the later handed over)\n")
+def clean_successes(eval_dir: Path) -> dict[tuple[int, int], bool]:
+    """Each episode's success without an indetermination, the counterpart of ``handed_over``'s total success."""
+    return {key: row["outcome"] == "success" for key, row in read_rows(eval_dir).items()}
+
+
+def print_paired(cells: list[tuple[str, str, str, Path, Path]], clean: bool = False) -> None:
+    """Rows (object, earlier's name, later's name, earlier's eval dir, later's), compared on total success or, with
+    ``clean``, on clean success."""
+    counted = "clean success" if clean else "total success"
+    print(f"## Episode by episode ({counted}; lost, won: episodes only the earlier, only the later handed over)\n")
     print("| object | earlier | later | earlier's | later's | lost | won | McNemar p |")
     print("|---|---|---|---:|---:|---:|---:|---:|")
+    successes = clean_successes if clean else handed_over
     for obj, earlier, later, before, after in cells:
-        print(f"| {obj} | {earlier} | {later} | {comparison_cells(handed_over(before), handed_over(after))} |")
+        print(f"| {obj} | {earlier} | {later} | {comparison_cells(successes(before), successes(after))} |")
 
 
 def print_by_hardness(actors: dict[tuple[str, str], Path], starts: dict[str, Path]) -> None:
