@@ -1,0 +1,74 @@
+"""When the giver slips happen: the carry after the grasp against the giver hand's contact, from an evaluation's
+per-step ``distances`` channel (``eval.mcap``, too large to keep here; re-run the evaluation of README.md into a
+scratch dir). For the clean successes and the indeterminations apart, at each step after the grasp, the mean speed
+at which the grasp frame closes on the target (its translation distance's fall over the next ``WINDOW`` steps, the
+slip rule's 0.1 s) and the share of episodes whose giver hand still touches the object.
+
+``python slip_timing.py OBJECT=EVAL_DIR ... > slip_timing.md``
+"""
+
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from handover.logging import read_tables
+
+CONTROL_DT = 3 / 275  # [s] docs/task.md: three physics steps of 1/275 s
+WINDOW = 9  # [steps] 0.1 s, task.slip_window
+OFFSETS = range(0, 70, 5)  # [steps] after the grasp
+OUTCOMES = ("success", "indetermination")
+
+
+def per_step_series(distances: dict) -> dict[tuple[int, int], np.ndarray]:
+    """``{(world, episode): (steps, 2)}`` in step order: giver-object force [N], target translation [m]."""
+    series = defaultdict(list)
+    columns = ("world", "episode", "t", "giver_object_force", "target_translation")
+    for row in zip(*(distances[c] for c in columns), strict=True):
+        for world, episode, t, force, translation in zip(*row, strict=True):
+            series[world, episode].append((t, force, translation))
+    return {key: np.array(sorted(rows))[:, 1:] for key, rows in series.items()}
+
+
+def profiles(eval_mcap: Path) -> dict[str, dict]:
+    """Per outcome: the mean closing speed [m/s] and the share touching at each of OFFSETS, the episode count, and
+    the median grasp step and steps from the grasp to the giver hand's last contact."""
+    tables = read_tables(eval_mcap)
+    episodes, series = tables["episodes"], per_step_series(tables["distances"])
+    speeds, touching, grasps, contacts = (defaultdict(list) for _ in range(4))
+    listed = zip(episodes["world"], episodes["episode"], episodes["outcome"], episodes["grasp_step"], strict=True)
+    for world, episode, outcome, grasp_step in listed:
+        if outcome not in OUTCOMES:
+            continue
+        force, translation = series[world, episode].T
+        steps = [grasp_step + offset for offset in OFFSETS]
+        speeds[outcome].append([(translation[i] - translation[i + WINDOW]) / (WINDOW * CONTROL_DT)
+                                if i + WINDOW < len(translation) else np.nan for i in steps])  # fmt: skip
+        touching[outcome].append([force[i] > 0 if i < len(force) else np.nan for i in steps])
+        grasps[outcome].append(grasp_step)
+        contacts[outcome].append(np.nonzero(force > 0)[0].max() - grasp_step)
+    return {o: {"speed": np.nanmean(speeds[o], axis=0), "touching": np.nanmean(np.array(touching[o], float), axis=0),
+                "count": len(speeds[o]), "grasp": np.median(grasps[o]), "contact": np.median(contacts[o])}
+            for o in OUTCOMES if speeds[o]}  # fmt: skip
+
+
+def main(cells: list[str]) -> None:
+    results = {obj: profiles(Path(eval_dir) / "eval.mcap") for obj, eval_dir in (c.split("=", 1) for c in cells)}
+    print("## The carry after the grasp (closing speed on the target [m/s]; share with the giver touching)\n")
+    print("| object | episodes | " + " | ".join(f"+{o}" for o in OFFSETS) + " |")
+    print("|---|---|" + "---:|" * len(OFFSETS))
+    for obj, by_outcome in results.items():
+        for outcome, r in by_outcome.items():
+            print(f"| {obj} | {r['count']} {outcome}: speed | " + " | ".join(f"{s:.2f}" for s in r["speed"]) + " |")
+            print(f"| {obj} | touching | " + " | ".join(f"{t:.2f}" for t in r["touching"]) + " |")
+    print("\n## Medians: the grasp's step, and the steps from it to the giver hand's last contact\n")
+    print("| object | outcome | grasp step | giver contact after the grasp |")
+    print("|---|---|---:|---:|")
+    for obj, by_outcome in results.items():
+        for outcome, r in by_outcome.items():
+            print(f"| {obj} | {outcome} | {r['grasp']:.0f} | {r['contact']:.1f} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
