@@ -28,7 +28,7 @@ B_NAME, A_NAME = list(PATTERNS)[2:]
 
 
 def evaluated(cells: dict) -> dict:
-    """The cells evaluated (the imitation under the moving giver: the cylinders only)."""
+    """The cells evaluated: under the moving giver the imitation has the cylinders only, and A none."""
     return {key: path for key, path in cells.items() if (path / "outcomes.csv").exists()}
 
 
@@ -39,10 +39,10 @@ MOVING = evaluated({(f"{obj} moving", name): Path(f"{pattern}_moving".format(obj
 CELLS = {**ACTORS, **MOVING}
 PAIRS = [(IMITATION_NAME, later) for later in list(PATTERNS)[1:]] + [(UNCLEAN_NAME, B_NAME), (UNCLEAN_NAME, A_NAME)]
 CONDITIONS = list(dict.fromkeys(obj for obj, _ in CELLS))  # each object, then each under the moving giver
-paired = [(obj, earlier, later, CELLS[obj, earlier], CELLS[obj, later]) for obj in CONDITIONS
+PAIRED = [(obj, earlier, later, CELLS[obj, earlier], CELLS[obj, later]) for obj in CONDITIONS
           for earlier, later in PAIRS if (obj, earlier) in CELLS and (obj, later) in CELLS]  # fmt: skip
-print_paired(paired)
+print_paired(PAIRED)
 print()
-print_paired(paired, clean=True)
+print_paired(PAIRED, clean=True)
 print_by_hardness(ACTORS, {obj: IMITATION / f"ev_imit_fixed_{obj}" for obj in OBJECTS})  # the recorded starts
 print_endings(CELLS)
