@@ -33,12 +33,12 @@ def per_step_series(distances: dict) -> dict[tuple[int, int], np.ndarray]:
 
 def profiles(eval_mcap: Path) -> dict[str, dict]:
     """Per outcome: the mean closing speed [m/s] and the share touching at each of OFFSETS, the episode count, and
-    the median grasp step and steps from the grasp to the giver hand's last contact."""
+    the median grasp step, steps from the grasp to the giver hand's last contact, and episode length."""
     tables = read_tables(eval_mcap)
     episodes, series = tables["episodes"], per_step_series(tables["distances"])
-    speeds, touching, grasps, contacts = (defaultdict(list) for _ in range(4))
-    listed = zip(episodes["world"], episodes["episode"], episodes["outcome"], episodes["grasp_step"], strict=True)
-    for world, episode, outcome, grasp_step in listed:
+    speeds, touching, grasps, contacts, lengths = (defaultdict(list) for _ in range(5))
+    columns = ("world", "episode", "outcome", "grasp_step", "length")
+    for world, episode, outcome, grasp_step, length in zip(*(episodes[c] for c in columns), strict=True):
         if outcome not in OUTCOMES:
             continue
         force, translation = series[world, episode].T
@@ -48,8 +48,10 @@ def profiles(eval_mcap: Path) -> dict[str, dict]:
         touching[outcome].append([force[i] > 0 if i < len(force) else np.nan for i in steps])
         grasps[outcome].append(grasp_step)
         contacts[outcome].append(np.nonzero(force > 0)[0].max() - grasp_step)
+        lengths[outcome].append(length)
     return {o: {"speed": np.nanmean(speeds[o], axis=0), "touching": np.nanmean(np.array(touching[o], float), axis=0),
-                "count": len(speeds[o]), "grasp": np.median(grasps[o]), "contact": np.median(contacts[o])}
+                "count": len(speeds[o]), "grasp": np.median(grasps[o]), "contact": np.median(contacts[o]),
+                "length": np.median(lengths[o])}
             for o in OUTCOMES if speeds[o]}  # fmt: skip
 
 
@@ -62,12 +64,12 @@ def main(cells: list[str]) -> None:
         for outcome, r in by_outcome.items():
             print(f"| {obj} | {r['count']} {outcome}: speed | " + " | ".join(f"{s:.2f}" for s in r["speed"]) + " |")
             print(f"| {obj} | touching | " + " | ".join(f"{t:.2f}" for t in r["touching"]) + " |")
-    print("\n## Medians: the grasp's step, and the steps from it to the giver hand's last contact\n")
-    print("| object | outcome | grasp step | giver contact after the grasp |")
-    print("|---|---|---:|---:|")
+    print("\n## Medians [steps]: the grasp's step, from it to the giver hand's last contact, the episode's length\n")
+    print("| object | outcome | grasp step | giver contact after the grasp | length |")
+    print("|---|---|---:|---:|---:|")
     for obj, by_outcome in results.items():
         for outcome, r in by_outcome.items():
-            print(f"| {obj} | {outcome} | {r['grasp']:.0f} | {r['contact']:.1f} |")
+            print(f"| {obj} | {outcome} | {r['grasp']:.0f} | {r['contact']:.1f} | {r['length']:.0f} |")
 
 
 if __name__ == "__main__":
