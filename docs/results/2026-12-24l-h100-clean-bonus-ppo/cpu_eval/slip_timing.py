@@ -13,10 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
+from handover.kernels.episode import window_steps
 from handover.logging import read_tables
 
 CONTROL_DT = 3 / 275  # [s] docs/task.md: three physics steps of 1/275 s
-WINDOW = 9  # [steps] 0.1 s, task.slip_window
+WINDOW = window_steps(0.1, CONTROL_DT)  # [steps] task.slip_window, rounded as the env's slip rule rounds it
 OFFSETS = range(0, 70, 5)  # [steps] after the grasp
 OUTCOMES = ("success", "indetermination")
 
