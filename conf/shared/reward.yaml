@@ -11,6 +11,7 @@ alpha: 12.0          # manipulation weight, alpha exp(-k d_TGT) (paper eq. 6)
 grasp_bonus: 150.0   # paid once when the grasp first holds (code)
 success_bonus: 300.0 # paid once on success (code)
 success_bonus_needs_clean: false  # true: not paid for a success after a slip (task.slip_speed; beyond the paper)
+slip_penalty: 0.0    # subtracted once, on the step the object first slips through the giver's fingers (beyond the paper)
 manipulation_needs_hold: false  # true: alpha exp(-k d_TGT) only on steps that meet the grasp condition (beyond the paper)
 not_maneuver_divisor: 3.0   # approach term divided by this when m_MAN is false (code)
 grasp_threshold: 0.4        # grasp: thumb contact and weighted non-thumb contacts strictly > this

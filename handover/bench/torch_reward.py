@@ -60,6 +60,7 @@ class TorchReward:
         self.grasped = torch.zeros(world_count, dtype=torch.bool, device=device)
         self.grasp_paid = torch.zeros_like(self.grasped)
         self.success_paid = torch.zeros_like(self.grasped)
+        self.slip_paid = torch.zeros_like(self.grasped)
         self.phase = torch.zeros(world_count, dtype=torch.int32, device=device)
 
     def reset(self, mask: torch.Tensor, hand_distance: torch.Tensor) -> None:
@@ -67,10 +68,11 @@ class TorchReward:
         self.grasped &= ~mask
         self.grasp_paid &= ~mask
         self.success_paid &= ~mask
+        self.slip_paid &= ~mask
         self.phase = torch.where(mask, 0, self.phase).to(torch.int32)
 
     def step(self, hand, back, grasp, target, robots_distance, object_distance, force, success, slipped):
-        """Returns (reward (N,), terms (N, 5), hand distance (N, 3)); updates the state."""
+        """Returns (reward (N,), terms (N, 6), hand distance (N, 3)); updates the state."""
         cfg = self.cfg
         contact = force > cfg.contact_force_threshold
         units = contact.to(torch.int32) * self.units
@@ -97,13 +99,15 @@ class TorchReward:
         grasp_bonus = torch.where(grasped & ~self.grasp_paid, cfg.grasp_bonus, 0.0)
         earned = ~slipped if cfg.success_bonus_needs_clean else torch.ones_like(success)
         success_bonus = torch.where(success & ~self.success_paid & earned, cfg.success_bonus, 0.0)
+        slip_penalty = torch.where(slipped & ~self.slip_paid, -cfg.slip_penalty, 0.0)
 
         self.grasp_paid |= grasped
         self.success_paid |= success
+        self.slip_paid |= slipped
         self.phase = torch.where(grasped, 3, torch.where(count > 0, 2, torch.where(m_man, 1, 0))).to(
             torch.int32
         )
         self.grasped = grasped
         self.prev = d
-        terms = torch.stack([approach, contact_term, manipulation, grasp_bonus, success_bonus], 1)
+        terms = torch.stack([approach, contact_term, manipulation, grasp_bonus, success_bonus, slip_penalty], 1)
         return terms.sum(1), terms, torch.stack(d_hand, 1)

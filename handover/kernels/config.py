@@ -116,6 +116,10 @@ class RewardConfig:
     """Withhold ``success_bonus`` from a success after which the object had slipped through the giver's fingers
     (``task.slip_speed``, the evaluation's interpenetration rule), so that it pays only the handovers the
     evaluation counts as clean (beyond the paper, which pays every success)."""
+    slip_penalty: float = 0.0
+    """Subtracted once, on the step the object first slips through the giver's fingers (``task.slip_speed``)
+    [-] (beyond the paper): the slip's own signal, where withholding the success bonus reaches the slipping
+    steps only through GAE's decay over the 45-65 steps to the success."""
     manipulation_needs_hold: bool = False
     """Pay alpha exp(-k d_TGT) only on steps whose contacts meet the grasp condition themselves (beyond
     the paper, whose sticky grasp keeps paying it once the receiver has let go)."""
@@ -137,7 +141,7 @@ class RewardConfig:
         _require_choice("distance", self.distance, DISTANCES)
         _require_choice("combine", self.combine, COMBINES)
         _require_choice("euler_range", self.euler_range, EULER_RANGES)
-        for name in ("psi", "mu", "beta", "k", "alpha", "grasp_bonus", "success_bonus"):
+        for name in ("psi", "mu", "beta", "k", "alpha", "grasp_bonus", "success_bonus", "slip_penalty"):
             _require_finite(name, getattr(self, name), minimum=0.0)
         _require_finite("not_maneuver_divisor", self.not_maneuver_divisor, minimum=0.0, strict=True)
         for name in ("manipulation_needs_hold", "success_bonus_needs_clean"):

@@ -11,7 +11,9 @@ Per policy step and world (current step's poses and contacts; the authors' code 
 * after the grasp:  r = alpha exp(-k d_TGT) + c . w_c; with ``manipulation_needs_hold`` the first
   term only on steps whose own contacts meet the grasp condition (beyond the paper);
 * ``success_bonus`` once per episode, on the first step whose ``success`` flag is set; with
-  ``success_bonus_needs_clean`` not if the object has ``slipped`` through the giver's fingers (beyond the paper).
+  ``success_bonus_needs_clean`` not if the object has ``slipped`` through the giver's fingers (beyond the paper);
+* ``-slip_penalty`` once per episode, on the first step whose ``slipped`` flag is set (beyond the paper: the
+  penalty lands where the slip happens, 45-65 steps before the success whose bonus it would withhold).
 
 The reward is the sum of the terms in :data:`REWARD_TERM_NAMES`, written per world. The kernel
 owns a :class:`RewardState`; reset it for finished worlds with :func:`launch_reset_reward_state`,
@@ -29,7 +31,7 @@ import warp as wp
 from handover.kernels.config import RewardConfig
 from handover.kernels.contacts import contact_grasp, contact_tally, units_to_weight
 
-REWARD_TERM_NAMES = ("approach", "contact", "manipulation", "grasp_bonus", "success_bonus")
+REWARD_TERM_NAMES = ("approach", "contact", "manipulation", "grasp_bonus", "success_bonus", "slip_penalty")
 """Column names of the ``terms`` buffer; their sum is the reward."""
 
 PHASE_NAMES = ("maneuver", "approach", "handover", "manipulation")
@@ -41,6 +43,7 @@ TERM_CONTACT = wp.constant(1)
 TERM_MANIPULATION = wp.constant(2)
 TERM_GRASP_BONUS = wp.constant(3)
 TERM_SUCCESS_BONUS = wp.constant(4)
+TERM_SLIP_PENALTY = wp.constant(5)
 PHASE_MANEUVER = wp.constant(0)
 PHASE_APPROACH = wp.constant(1)
 PHASE_HANDOVER = wp.constant(2)
@@ -65,6 +68,8 @@ class RewardParams:
     """1: the manipulation term only on steps that meet the grasp condition themselves."""
     success_bonus_needs_clean: wp.int32
     """1: no success bonus for a success after a slip."""
+    slip_penalty: wp.float32
+    """Subtracted once, on the step the object first slips through the giver's fingers [-]."""
     grasp_threshold_units: wp.int32
     """Grasp threshold on the non-thumb weighted contact sum, in micro-units."""
 
@@ -79,6 +84,7 @@ def reward_params_from_config(cfg: RewardConfig) -> RewardParams:
     params.not_maneuver_divisor = cfg.not_maneuver_divisor
     params.manipulation_needs_hold = int(cfg.manipulation_needs_hold)
     params.success_bonus_needs_clean = int(cfg.success_bonus_needs_clean)
+    params.slip_penalty = cfg.slip_penalty
     params.grasp_threshold_units = cfg.grasp_threshold_units
     return params
 
@@ -95,6 +101,8 @@ class RewardState:
     """Grasp bonus already paid this episode, bool."""
     success_bonus_paid: wp.array
     """Success bonus already paid this episode, bool."""
+    slip_penalty_paid: wp.array
+    """Slip penalty already subtracted this episode, bool."""
     phase: wp.array
     """Phase of the last step, int32, index into :data:`PHASE_NAMES`."""
 
@@ -106,6 +114,7 @@ def create_reward_state(world_count: int, device: wp.DeviceLike = None) -> Rewar
         grasped=wp.zeros(world_count, dtype=wp.bool, device=device),
         grasp_bonus_paid=wp.zeros(world_count, dtype=wp.bool, device=device),
         success_bonus_paid=wp.zeros(world_count, dtype=wp.bool, device=device),
+        slip_penalty_paid=wp.zeros(world_count, dtype=wp.bool, device=device),
         phase=wp.zeros(world_count, dtype=wp.int32, device=device),
     )
 
@@ -128,6 +137,7 @@ def compute_handover_reward(
     grasped: wp.array[wp.bool],
     grasp_bonus_paid: wp.array[wp.bool],
     success_bonus_paid: wp.array[wp.bool],
+    slip_penalty_paid: wp.array[wp.bool],
     phase: wp.array[wp.int32],
     # outputs
     reward: wp.array[float],
@@ -168,6 +178,10 @@ def compute_handover_reward(
         if params.success_bonus_needs_clean == 0 or not slipped[i]:
             success_term = params.success_bonus
         success_bonus_paid[i] = True
+    slip_term = 0.0
+    if slipped[i] and not slip_penalty_paid[i]:
+        slip_term = -params.slip_penalty
+        slip_penalty_paid[i] = True
 
     current_phase = PHASE_MANEUVER
     if is_grasped:
@@ -185,7 +199,8 @@ def compute_handover_reward(
     terms[i, TERM_MANIPULATION] = manipulation_term
     terms[i, TERM_GRASP_BONUS] = grasp_term
     terms[i, TERM_SUCCESS_BONUS] = success_term
-    reward[i] = approach_term + contact_term + manipulation_term + grasp_term + success_term
+    terms[i, TERM_SLIP_PENALTY] = slip_term
+    reward[i] = approach_term + contact_term + manipulation_term + grasp_term + success_term + slip_term
 
 
 @wp.kernel
@@ -197,6 +212,7 @@ def reset_reward_state(
     grasped: wp.array[wp.bool],
     grasp_bonus_paid: wp.array[wp.bool],
     success_bonus_paid: wp.array[wp.bool],
+    slip_penalty_paid: wp.array[wp.bool],
     phase: wp.array[wp.int32],
 ):
     """Start a new episode in the worlds where ``mask`` is true; others are left untouched."""
@@ -207,6 +223,7 @@ def reset_reward_state(
     grasped[i] = False
     grasp_bonus_paid[i] = False
     success_bonus_paid[i] = False
+    slip_penalty_paid[i] = False
     phase[i] = PHASE_MANEUVER
 
 
@@ -266,6 +283,7 @@ def launch_compute_handover_reward(
             state.grasped,
             state.grasp_bonus_paid,
             state.success_bonus_paid,
+            state.slip_penalty_paid,
             state.phase,
         ],
         outputs=[reward, terms],
@@ -291,6 +309,7 @@ def launch_reset_reward_state(*, mask: wp.array, hand_distance: wp.array, state:
             state.grasped,
             state.grasp_bonus_paid,
             state.success_bonus_paid,
+            state.slip_penalty_paid,
             state.phase,
         ],
         device=mask.device,

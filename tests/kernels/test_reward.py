@@ -23,7 +23,7 @@ from handover.kernels import (
 
 from ._helpers import ALLEGRO_LAYOUT
 
-STATE_FIELDS = ("prev_distance", "grasped", "grasp_bonus_paid", "success_bonus_paid", "phase")
+STATE_FIELDS = ("prev_distance", "grasped", "grasp_bonus_paid", "success_bonus_paid", "phase", "slip_penalty_paid")
 TERM = {name: i for i, name in enumerate(REWARD_TERM_NAMES)}
 PHASE = {name: i for i, name in enumerate(PHASE_NAMES)}
 SENSOR = {name: ALLEGRO_LAYOUT.index(name) for name in set(ALLEGRO_LAYOUT)}  # first slot of a class
@@ -103,6 +103,7 @@ def random_config(rng) -> RewardConfig:
         alpha=float(rng.uniform(1.0, 20.0)),
         grasp_bonus=float(rng.uniform(10.0, 200.0)),
         success_bonus=float(rng.uniform(10.0, 400.0)),
+        slip_penalty=float(rng.uniform(10.0, 400.0)),
         not_maneuver_divisor=float(rng.uniform(1.5, 5.0)),
         grasp_threshold=float(rng.choice([0.3, 0.4, 0.55])),
     )
@@ -121,6 +122,7 @@ def test_random_steps_match_reference(rng, device, needs_hold, needs_clean):
         "grasp_bonus_paid": rng.random(n) < 0.2,
         "success_bonus_paid": rng.random(n) < 0.2,
         "phase": rng.integers(0, 4, n).astype(np.int32),
+        "slip_penalty_paid": rng.random(n) < 0.2,
     }
     h.set_state(state0)
     worlds = [reward_ref.WorldState(*(v[i].item() for v in state0.values())) for i in range(n)]
@@ -266,6 +268,21 @@ def test_success_bonus_needs_clean_withholds_it_after_a_slip(device, needs_clean
     np.testing.assert_array_equal(paid, [[0.0, 0.0], [300.0, 0.0 if needs_clean else 300.0], [0.0, 0.0]])
 
 
+def test_slip_penalty_once_on_the_first_slipped_step(device):
+    """World 0 slips on its second step and stays slipped, world 1 never slips: only world 0 loses
+    ``slip_penalty``, once; a reset lets it be subtracted again. Its default, 0, is the paper's reward."""
+    assert RewardConfig().slip_penalty == 0.0
+    h = RewardHarness(2, replace(RewardConfig(), slip_penalty=250.0), device)
+    h.reset(True, 1.0)
+    slipped = [[False, False], [True, False], [True, False], [True, False]]
+    paid = [h.step(d=0.3, d_back=0.4, slipped=s)[1][:, TERM["slip_penalty"]] for s in slipped]
+    np.testing.assert_array_equal(paid, [[0.0, 0.0], [-250.0, 0.0], [0.0, 0.0], [0.0, 0.0]])
+    h.reset([True, False], 1.0)
+    reward, terms = h.step(d=0.3, d_back=0.4, slipped=[True, True])
+    np.testing.assert_array_equal(terms[:, TERM["slip_penalty"]], [-250.0, -250.0])
+    np.testing.assert_allclose(reward, terms.sum(axis=1), rtol=1e-6)
+
+
 def test_first_step_after_reset_compares_with_reset_distance(device):
     """d_prev is the reset state's distance: standing still is not approaching, moving closer is."""
     h = RewardHarness(2, RewardConfig(), device)
@@ -285,13 +302,14 @@ def test_fresh_state_is_never_approaching(device):
 def test_masked_reset_leaves_other_worlds_bit_identical(rng, device):
     """Reset a random subset of worlds; the rest keep every bit of their state."""
     n = 512
-    h = RewardHarness(n, RewardConfig(), device)
+    h = RewardHarness(n, replace(RewardConfig(), slip_penalty=100.0), device)
     h.reset(True, rng.uniform(0, 2, n))
     grip = contacts_of("thumb", "proximal", world_count=n) & (rng.random(n) < 0.5)[:, None]
     for _ in range(3):
-        h.step(d=rng.uniform(0, 2, n), d_back=rng.uniform(0, 2, n), contact=grip, success=rng.random(n) < 0.3)
+        h.step(d=rng.uniform(0, 2, n), d_back=rng.uniform(0, 2, n), contact=grip, success=rng.random(n) < 0.3,
+               slipped=rng.random(n) < 0.3)  # fmt: skip
     before = h.state_numpy()
-    assert before["grasped"].any() and before["success_bonus_paid"].any()
+    assert before["grasped"].any() and before["success_bonus_paid"].any() and before["slip_penalty_paid"].any()
     mask = rng.random(n) < 0.4
     reset_distance = rng.uniform(0, 2, n).astype(np.float32)
     h.reset(mask, reset_distance)
@@ -299,15 +317,16 @@ def test_masked_reset_leaves_other_worlds_bit_identical(rng, device):
     for f in STATE_FIELDS:
         assert after[f][~mask].tobytes() == before[f][~mask].tobytes(), f
     np.testing.assert_array_equal(after["prev_distance"][mask], reset_distance[mask])
-    for f in ("grasped", "grasp_bonus_paid", "success_bonus_paid"):
+    for f in ("grasped", "grasp_bonus_paid", "success_bonus_paid", "slip_penalty_paid"):
         assert not after[f][mask].any(), f
     assert np.all(after["phase"][mask] == PHASE["maneuver"])
     # A new episode pays its bonuses again; an unfinished one does not.
     _, terms = h.step(
-        d=1.0, d_back=1.1, contact=contacts_of("thumb", "proximal", world_count=n), success=True
+        d=1.0, d_back=1.1, contact=contacts_of("thumb", "proximal", world_count=n), success=True, slipped=True
     )
     np.testing.assert_array_equal(terms[:, TERM["grasp_bonus"]] > 0, mask | ~before["grasp_bonus_paid"])
     np.testing.assert_array_equal(terms[:, TERM["success_bonus"]] > 0, mask | ~before["success_bonus_paid"])
+    np.testing.assert_array_equal(terms[:, TERM["slip_penalty"]] < 0, mask | ~before["slip_penalty_paid"])
 
 
 def test_names_match_buffers():

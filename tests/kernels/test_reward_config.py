@@ -43,6 +43,7 @@ def test_defaults_are_the_task_values():
         ({"combine": "max"}, ["'max'", "l2, sum"]),
         ({"euler_range": "deg"}, ["'deg'", "pi, two_pi"]),
         ({"k": -1.0}, ["reward.k=-1.0", ">= 0"]),
+        ({"slip_penalty": -500.0}, ["reward.slip_penalty=-500.0", ">= 0"]),
         ({"not_maneuver_divisor": 0.0}, ["not_maneuver_divisor=0.0", "> 0"]),
         ({"alpha": float("nan")}, ["alpha=nan", "finite"]),
         ({"manipulation_needs_hold": "yes"}, ["manipulation_needs_hold='yes'", "true or false"]),

@@ -20,7 +20,8 @@ from .test_graph_safety import make_buffers, step
 @pytest.mark.parametrize("distance", ["dq", "euler", "matrix"])
 def test_torch_reward_matches_warp(distance, needs_hold, needs_clean, rng):
     """Two steps with a masked reset in between: rewards, terms and state agree to float32 precision."""
-    cfg = RewardConfig(distance=distance, manipulation_needs_hold=needs_hold, success_bonus_needs_clean=needs_clean)
+    cfg = RewardConfig(distance=distance, manipulation_needs_hold=needs_hold, success_bonus_needs_clean=needs_clean,
+                       slip_penalty=250.0)  # fmt: skip
     n = 1024
     b = make_buffers(rng, n, "cpu")
     b["dparams"], b["rparams"] = distance_params_from_config(cfg), reward_params_from_config(cfg)
@@ -46,6 +47,7 @@ def test_torch_reward_matches_warp(distance, needs_hold, needs_clean, rng):
         np.testing.assert_array_equal(s.grasped.numpy(), ref.grasped.numpy())
         np.testing.assert_array_equal(s.grasp_bonus_paid.numpy(), ref.grasp_paid.numpy())
         np.testing.assert_array_equal(s.success_bonus_paid.numpy(), ref.success_paid.numpy())
+        np.testing.assert_array_equal(s.slip_penalty_paid.numpy(), ref.slip_paid.numpy())
         np.testing.assert_array_equal(s.phase.numpy(), ref.phase.numpy())
         # New poses for the second step so that approaching/receding both occur.
         for p, tp in zip(b["poses"], poses, strict=True):

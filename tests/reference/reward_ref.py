@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 
 from reference.contacts_ref import exact
 
-TERMS = ("approach", "contact", "manipulation", "grasp_bonus", "success_bonus")
+TERMS = ("approach", "contact", "manipulation", "grasp_bonus", "success_bonus", "slip_penalty")
 PHASES = ("maneuver", "approach", "handover", "manipulation")
 
 
@@ -22,6 +22,7 @@ class WorldState:
     grasp_bonus_paid: bool = False
     success_bonus_paid: bool = False
     phase: int = 0
+    slip_penalty_paid: bool = False
 
 
 def reset(state: WorldState, distance: float) -> WorldState:
@@ -32,7 +33,7 @@ def step(state: WorldState, *, d, d_back, d_tgt, d_robots, d_obj, contact, weigh
     """Return (reward, terms dict, new state) for one world.
 
     ``cfg`` needs k, alpha, grasp_bonus, success_bonus, not_maneuver_divisor, grasp_threshold,
-    manipulation_needs_hold, success_bonus_needs_clean.
+    manipulation_needs_hold, success_bonus_needs_clean, slip_penalty.
     """
     active = [bool(c) for c in contact]
     count = sum(active)
@@ -65,6 +66,10 @@ def step(state: WorldState, *, d, d_back, d_tgt, d_robots, d_obj, contact, weigh
         if not (cfg.success_bonus_needs_clean and slipped):
             terms["success_bonus"] = cfg.success_bonus
         paid_success = True
+    paid_slip = state.slip_penalty_paid
+    if slipped and not paid_slip:
+        terms["slip_penalty"] = -cfg.slip_penalty
+        paid_slip = True
 
     if grasped:
         phase = PHASES.index("manipulation")
@@ -80,6 +85,7 @@ def step(state: WorldState, *, d, d_back, d_tgt, d_robots, d_obj, contact, weigh
         grasped=grasped,
         grasp_bonus_paid=paid_grasp,
         success_bonus_paid=paid_success,
+        slip_penalty_paid=paid_slip,
         phase=phase,
     )
     return sum(terms.values()), terms, new_state
