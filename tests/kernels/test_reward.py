@@ -23,7 +23,7 @@ from handover.kernels import (
 
 from ._helpers import ALLEGRO_LAYOUT
 
-STATE_FIELDS = ("prev_distance", "grasped", "grasp_bonus_paid", "success_bonus_paid", "phase", "slip_penalty_paid")
+STATE_FIELDS = ("prev_distance", "grasped", "grasp_bonus_paid", "success_bonus_paid", "slip_penalty_paid", "phase")
 TERM = {name: i for i, name in enumerate(REWARD_TERM_NAMES)}
 PHASE = {name: i for i, name in enumerate(PHASE_NAMES)}
 SENSOR = {name: ALLEGRO_LAYOUT.index(name) for name in set(ALLEGRO_LAYOUT)}  # first slot of a class
@@ -121,8 +121,8 @@ def test_random_steps_match_reference(rng, device, needs_hold, needs_clean):
         "grasped": rng.random(n) < 0.2,
         "grasp_bonus_paid": rng.random(n) < 0.2,
         "success_bonus_paid": rng.random(n) < 0.2,
-        "phase": rng.integers(0, 4, n).astype(np.int32),
         "slip_penalty_paid": rng.random(n) < 0.2,
+        "phase": rng.integers(0, 4, n).astype(np.int32),
     }
     h.set_state(state0)
     worlds = [reward_ref.WorldState(*(v[i].item() for v in state0.values())) for i in range(n)]

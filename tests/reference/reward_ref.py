@@ -21,8 +21,8 @@ class WorldState:
     grasped: bool = False
     grasp_bonus_paid: bool = False
     success_bonus_paid: bool = False
-    phase: int = 0
     slip_penalty_paid: bool = False
+    phase: int = 0
 
 
 def reset(state: WorldState, distance: float) -> WorldState:

@@ -1,7 +1,8 @@
 """Tables comparing evaluations of the same 1,024 held-out episodes (CPU, deterministic), from their
 ``outcomes.csv`` (``outcomes.py``): episode by episode (the twenty-eighth session's exact McNemar test), on the
 starts that fail most and the others, and by ending. ``symmetric.py`` here and the thirty-first session's
-``2026-12-24j-cpu-symmetric-imitation/paired.py`` call them.
+``2026-12-24j-cpu-symmetric-imitation/paired.py`` call them; ``print_study`` prints them all for a set of actors (the
+``paired.py`` of ``2026-12-24l-h100-clean-bonus-ppo/cpu_eval`` and ``2026-12-24m-h200-slip-penalty/cpu_eval``).
 """
 
 import csv
@@ -70,3 +71,28 @@ def print_endings(actors: dict[tuple[str, str], Path]) -> None:
     print("|---|" + "---:|" * len(endings))
     for name in names:
         print(f"| {name} | " + " | ".join(str(c[name]) for c in endings.values()) + " |")
+
+
+def print_study(patterns: dict[str, Path], pairs: list[tuple[str, str]], starts: Path) -> None:
+    """Every table for the actors ``patterns`` names (name: eval-dir pattern with ``{}`` for the object, the
+    moving giver's dir that pattern with ``_moving``), those evaluated only: each (earlier, later) of ``pairs``
+    episode by episode on total and clean successes per object and then under the moving giver, every static
+    actor on the hard starts of ``starts`` (likewise a pattern), and every actor's endings."""
+
+    def evaluated(cells: dict) -> dict:
+        return {key: path for key, path in cells.items() if (path / "outcomes.csv").exists()}
+
+    objects = ("prism", "short_prism", "cylinder", "short_cylinder")
+    actors = evaluated({(obj, name): Path(str(pattern).format(obj)) for obj in objects
+                        for name, pattern in patterns.items()})  # fmt: skip
+    moving = evaluated({(f"{obj} moving", name): Path(f"{pattern}_moving".format(obj)) for obj in objects
+                        for name, pattern in patterns.items()})  # fmt: skip
+    cells = {**actors, **moving}
+    conditions = list(dict.fromkeys(obj for obj, _ in cells))  # each object, then each under the moving giver
+    paired = [(obj, earlier, later, cells[obj, earlier], cells[obj, later]) for obj in conditions
+              for earlier, later in pairs if (obj, earlier) in cells and (obj, later) in cells]  # fmt: skip
+    print_paired(paired)
+    print()
+    print_paired(paired, clean=True)
+    print_by_hardness(actors, {obj: Path(str(starts).format(obj)) for obj in objects})
+    print_endings(cells)
