@@ -16,6 +16,9 @@ RESULTS = REPO_DIR / "docs" / "results"
 BEST_RUN = RESULTS / "2026-12-22b-h200-per-object" / "seg1" / "ppo_a"
 """The best four-object actor's first training call (docs/benchmarks.md, "NVIDIA H200: a settled flexion")."""
 ITS_IMITATION = RESULTS / "2026-12-22b-cpu-per-object" / "imit_po"
+CLEAN_RUN = RESULTS / "2026-12-24m-h200-slip-penalty" / "ppo_b"
+"""The clean-handover recipe's run (docs/benchmarks.md, "NVIDIA H200: a penalty on the giver slip"); its overrides
+are its last call's, go.sh's own defaults first."""
 
 
 def recorded_overrides(path):
@@ -33,6 +36,15 @@ def test_four_objects_is_the_recipe_of_the_best_run():
     assert len(own) == 2 and len(recorded) > 10
     assert composed(["experiment=four_objects", *own], "train") == composed(recorded, "train")
     assert composed(["experiment=four_objects"], "train") != composed([], "train")
+
+
+def test_four_objects_clean_is_the_recipe_of_the_slip_penalty_run():
+    """experiment=four_objects_clean with the run's own starts, budget and git_diff composes to what it was given."""
+    recorded = recorded_overrides(CLEAN_RUN / ".hydra" / "overrides.yaml")
+    own = [o for o in recorded if o.split("=")[0] in ("resume", "time_budget_s", "git_diff")]
+    assert len(own) == 4 and len(recorded) > 20
+    assert composed(["experiment=four_objects_clean", *own], "train") == composed(recorded, "train")
+    assert composed(["experiment=four_objects_clean"], "train") != composed(["experiment=four_objects"], "train")
 
 
 def test_four_objects_imitation_is_the_imitation_it_starts_from():
