@@ -22,13 +22,14 @@ OFFSETS = range(0, 70, 5)  # [steps] after the grasp
 OUTCOMES = ("success", "indetermination")
 
 
-def per_step_series(distances: dict) -> dict[tuple[int, int], np.ndarray]:
-    """``{(world, episode): (steps, 2)}`` in step order: giver-object force [N], target translation [m]."""
+def per_step_series(distances: dict, columns=("giver_object_force", "target_translation")) -> dict[tuple, np.ndarray]:
+    """``{(world, episode): (steps, len(columns))}`` in step order, by default the giver-object force [N] and the
+    target translation [m]."""
     series = defaultdict(list)
-    columns = ("world", "episode", "t", "giver_object_force", "target_translation")
-    for row in zip(*(distances[c] for c in columns), strict=True):
-        for world, episode, t, force, translation in zip(*row, strict=True):
-            series[world, episode].append((t, force, translation))
+    keys = ("world", "episode", "t", *columns)
+    for row in zip(*(distances[c] for c in keys), strict=True):
+        for world, episode, t, *values in zip(*row, strict=True):
+            series[world, episode].append((t, *values))
     return {key: np.array(sorted(rows))[:, 1:] for key, rows in series.items()}
 
 
