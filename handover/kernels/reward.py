@@ -12,8 +12,8 @@ Per policy step and world (current step's poses and contacts; the authors' code 
   term only on steps whose own contacts meet the grasp condition (beyond the paper);
 * ``success_bonus`` once per episode, on the first step whose ``success`` flag is set; with
   ``success_bonus_needs_clean`` not if the object has ``slipped`` through the giver's fingers (beyond the paper);
-* ``-slip_penalty`` once per episode, on the first step whose ``slipped`` flag is set (beyond the paper: the
-  penalty lands where the slip happens, 45-65 steps before the success whose bonus it would withhold).
+* ``-slip_penalty`` once per episode, on the first step whose ``slipped`` flag is set (beyond the paper: where
+  the slip happens, some 45-65 steps before the success whose bonus ``success_bonus_needs_clean`` withholds).
 
 The reward is the sum of the terms in :data:`REWARD_TERM_NAMES`, written per world. The kernel
 owns a :class:`RewardState`; reset it for finished worlds with :func:`launch_reset_reward_state`,
