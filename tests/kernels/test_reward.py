@@ -109,6 +109,12 @@ def random_config(rng) -> RewardConfig:
     )
 
 
+def float32_sum_tolerance(terms, axis=None):
+    """Absolute tolerance for a float32 sum of ``terms``: bonuses and the slip penalty of a few hundred
+    can cancel on one step, leaving a small reward whose rounding error is that of the large terms."""
+    return 1e-5 + 4 * np.finfo(np.float32).eps * np.abs(np.asarray(terms, dtype=np.float64)).sum(axis=axis)
+
+
 @pytest.mark.parametrize(("needs_hold", "needs_clean"), [(False, False), (True, False), (False, True)])
 def test_random_steps_match_reference(rng, device, needs_hold, needs_clean):
     """Chain three steps of random inputs from a random state; compare everything with the reference."""
@@ -150,11 +156,12 @@ def test_random_steps_match_reference(rng, device, needs_hold, needs_clean):
                 thumb=h.thumb,
                 cfg=cfg,
             )
-            np.testing.assert_allclose(reward[i], r, rtol=1e-5, atol=1e-5, err_msg=f"world {i}")
+            expected_terms = [t[k] for k in REWARD_TERM_NAMES]
+            np.testing.assert_allclose(terms[i], expected_terms, rtol=1e-5, atol=1e-5, err_msg=f"world {i}")
             np.testing.assert_allclose(
-                terms[i], [t[k] for k in REWARD_TERM_NAMES], rtol=1e-5, atol=1e-5, err_msg=f"world {i}"
+                reward[i], r, rtol=1e-5, atol=float32_sum_tolerance(expected_terms), err_msg=f"world {i}"
             )
-        np.testing.assert_allclose(reward, terms.sum(axis=1), rtol=1e-6, atol=1e-5)
+        np.testing.assert_array_less(np.abs(reward - terms.sum(axis=1)), float32_sum_tolerance(terms, axis=1))
         got = h.state_numpy()
         np.testing.assert_array_equal(got["prev_distance"], d)
         for f in STATE_FIELDS[1:]:
