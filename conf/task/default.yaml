@@ -18,6 +18,7 @@ hand_fixed_q: {ffj0: 0.0, mfj0: 0.0, rfj0: 0.0, thj1: 0.0}
 # --- observations (TASK.md §4)
 synergy_obs_rounding: 0.1    # [rad] each joint rounded to this before the group mean (code); 0 = off
 critic_obs: false            # add the privileged `critic` group (velocities, contacts, phase, giver)
+touch_obs: false             # add the `touch` group: receiver hand joint angles [rad], its contact sensors (beyond the paper)
 giver_obs: false             # add the `giver` group: giver palm pose, giver hand touching the object (beyond the paper)
 object_obs: false            # add the `object` group: the object's shape (1 cylinder, 0 box), length, width [m] (beyond the paper)
 # --- frames (TASK.md §4, §6)

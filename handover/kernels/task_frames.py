@@ -324,6 +324,43 @@ GIVER_OBS_DIM = 8
 """Columns of the ``giver`` group: palm position, quaternion (w, x, y, z), touching flag."""
 
 
+@wp.func
+def write_touch(
+    obs: wp.array2d[float],
+    w: int,
+    col: int,
+    joint_q: wp.array[float],
+    hand_coords: wp.array[wp.int32],
+    contact: wp.array2d[wp.bool],
+    reset_mask: wp.array[wp.bool],
+    params: TaskParams,
+) -> int:
+    """The hand's joint angles [rad], then 1 per touching contact sensor (0 on a reset step, whose contacts were
+    the ended episode's), from column ``col``; returns the next column."""
+    for j in range(hand_coords.shape[0]):
+        obs[w, col + j] = joint_q[w * params.coords_per_world + hand_coords[j]]
+    col += hand_coords.shape[0]
+    for s in range(contact.shape[1]):
+        obs[w, col + s] = wp.where(contact[w, s] and not reset_mask[w], 1.0, 0.0)
+    return col + contact.shape[1]
+
+
+@wp.kernel
+def compute_touch_observations(
+    joint_q: wp.array[float],
+    hand_coords: wp.array[wp.int32],
+    contact: wp.array2d[wp.bool],
+    reset_mask: wp.array[wp.bool],
+    params: TaskParams,
+    # outputs
+    obs: wp.array2d[float],
+):
+    """What the receiver hand feels of its grip (beyond the paper): its 16 joint angles, unrounded, and its
+    contact sensors, the values the critic group holds in its columns for them."""
+    w = wp.tid()
+    write_touch(obs, w, 0, joint_q, hand_coords, contact, reset_mask, params)
+
+
 @wp.kernel
 def compute_critic_observations(
     body_q: wp.array[wp.transform],
@@ -360,15 +397,7 @@ def compute_critic_observations(
             obs[w, col + 3 + k] = ang[k]
         col += 6
     col = write_pose(obs, w, col, giver_pose[w])
-    for j in range(hand_coords.shape[0]):
-        obs[w, col + j] = joint_q[w * params.coords_per_world + hand_coords[j]]
-    col += hand_coords.shape[0]
-    for s in range(contact.shape[1]):
-        c = 0.0
-        if contact[w, s] and not reset_mask[w]:
-            c = 1.0
-        obs[w, col + s] = c
-    col += contact.shape[1]
+    col = write_touch(obs, w, col, joint_q, hand_coords, contact, reset_mask, params)
     for p in range(4):
         obs[w, col + p] = wp.where(phase[w] == p, 1.0, 0.0)
     col += 4
@@ -428,6 +457,17 @@ def launch_compute_giver_observations(*, frames, giver_object_force, reset_mask,
         compute_giver_observations,
         dim=obs.shape[0],
         inputs=[frames.giver, giver_object_force, reset_mask, episode.count, episode.length, params, noise],
+        outputs=[obs],
+        device=obs.device,
+    )
+
+
+def launch_compute_touch_observations(*, joint_q, hand, contact, reset_mask, params, obs) -> None:
+    """Launch :func:`compute_touch_observations`, obs shape (world_count, 16 + S)."""
+    wp.launch(
+        compute_touch_observations,
+        dim=obs.shape[0],
+        inputs=[joint_q, hand.coords, contact, reset_mask, params],
         outputs=[obs],
         device=obs.device,
     )

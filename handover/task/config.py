@@ -52,6 +52,9 @@ class TaskConfig:
     """Joint angles are rounded to this [rad] before the synergy means; 0 disables."""
     critic_obs: bool = False
     """Also return the privileged ``critic`` observation group."""
+    touch_obs: bool = False
+    """Also return the ``touch`` observation group: the receiver hand's 16 joint angles [rad] and its contact
+    sensors (1 touching), what it feels of its own grip (beyond the paper)."""
     giver_obs: bool = False
     """Also return the ``giver`` observation group: the giver's palm pose and whether it touches the object."""
     object_obs: bool = False

@@ -44,7 +44,7 @@ log = logging.getLogger(__name__)
 
 ACTION_DIM = 9
 POLICY_OBS_DIM = 17
-OBS_GROUPS = ("policy", "critic", "giver", "object")
+OBS_GROUPS = ("policy", "critic", "touch", "giver", "object")
 """The observation groups, in the order ``get_observations`` returns those the config asks for."""
 SUCCESS_KEY = "/episode/success"
 """The ``extras["log"]`` key of the success rate of ended episodes (the curriculum's signal)."""
@@ -144,6 +144,8 @@ class HandoverEnv(VecEnv):
         self._exact_policy_obs = wp.zeros_like(self._policy_obs)  # for exact_policy_observations()
         critic_dim = fk.CRITIC_FIXED_COLUMNS + len(HAND_JOINTS) + s
         self._critic_obs = wp.zeros((n, critic_dim), dtype=wp.float32, device=dev) if cfg.task.critic_obs else None
+        touch_dim = len(HAND_JOINTS) + s
+        self._touch_obs = wp.zeros((n, touch_dim), dtype=wp.float32, device=dev) if cfg.task.touch_obs else None
         self._giver_obs = wp.zeros((n, fk.GIVER_OBS_DIM), dtype=wp.float32, device=dev) if cfg.task.giver_obs else None
 
         self._t = {name: wp.to_torch(a) for name, a in (
@@ -151,7 +153,7 @@ class HandoverEnv(VecEnv):
             ("dones", self._dones), ("time_outs", self._time_outs), ("log_sum", self._log_sum),
             ("log_count", self._log_count), ("policy", self._policy_obs), ("length", self._episode.length),
         )}  # fmt: skip
-        for group, obs in (("critic", self._critic_obs), ("giver", self._giver_obs)):
+        for group, obs in (("critic", self._critic_obs), ("touch", self._touch_obs), ("giver", self._giver_obs)):
             if obs is not None:
                 self._t[group] = wp.to_torch(obs)
         if cfg.task.object_obs:  # a constant of the env: no kernel, copied out like the others
@@ -321,6 +323,10 @@ class HandoverEnv(VecEnv):
                 target_distance=f.target_distance, episode_length=self._episode.length, params=self._params,
                 obs=self._critic_obs,
             )  # fmt: skip
+        if self._touch_obs is not None:
+            fk.launch_compute_touch_observations(joint_q=scene.state.joint_q, hand=self._hand, contact=self._contact,
+                                                 reset_mask=scene.reset_mask, params=self._params,
+                                                 obs=self._touch_obs)  # fmt: skip
         if self._giver_obs is not None:
             fk.launch_compute_giver_observations(
                 frames=f, giver_object_force=scene.giver_object_force, reset_mask=scene.reset_mask,
@@ -366,8 +372,8 @@ class HandoverEnv(VecEnv):
         self._t["length"].copy_(value)
 
     def get_observations(self) -> TensorDict:
-        """Fresh copies of the observation groups: ``policy`` (N, 17) and, if configured, ``critic``, ``giver``
-        and ``object``."""
+        """Fresh copies of the observation groups: ``policy`` (N, 17) and, if configured, ``critic``, ``touch``,
+        ``giver`` and ``object``."""
         groups = {group: self._t[group].clone() for group in OBS_GROUPS if group in self._t}
         return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
 

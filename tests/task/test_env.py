@@ -292,6 +292,34 @@ def test_giver_group_reports_the_palm_pose_and_the_grip_the_policy_group_unchang
         assert obs["giver"][:, 7].tolist() == [1.0, 1.0]
 
 
+def test_touch_group_reports_the_hand_joints_and_its_contacts_the_policy_group_unchanged():
+    """``task.touch_obs=true`` adds ``touch`` (beyond the paper): the receiver hand's 16 joint angles and its
+    contact sensors, 0 in the observations of a reset; the critic group's columns of the same values. The
+    ``policy`` values stay those of an env without it. The scripted receiver acts, so that the hand closes on
+    the object and the contact columns turn on."""
+    from handover.scripted import ScriptedPolicy, ScriptedReceiver
+    from handover.task import make_env
+
+    plain, touching = (make_env(env_cfg(num_envs=2, touch_obs=flag, critic_obs=flag)) for flag in (False, True))
+    policy = ScriptedPolicy(touching, ScriptedReceiver())
+    hand, sensors = touching.scene.receiver.hand_coords, touching.task_views()["contact"].shape[1]
+    critic_touch = slice(6 + 6 + 7, 6 + 6 + 7 + len(hand) + sensors)  # after the velocities and the giver palm
+    obs = touching.get_observations()  # those of the reset make_env ends with
+    assert list(obs.keys()) == ["policy", "critic", "touch"] and obs["touch"].shape == (2, len(hand) + sensors)
+    assert obs["touch"][:, len(hand):].eq(0).all()
+    touched = torch.zeros(2, dtype=torch.bool)
+    for _ in range(80):
+        actions = policy(obs["policy"])
+        (obs, *_), (expected, *_) = (env.step(actions) for env in (touching, plain))
+        assert torch.equal(obs["policy"], expected["policy"])
+        joint_q, contact = touching.scene.torch_views()["joint_q"], touching.task_views()["contact"]
+        torch.testing.assert_close(obs["touch"][:, :len(hand)], joint_q[:, hand], rtol=0, atol=0)
+        assert torch.equal(obs["touch"][:, len(hand):], contact.float())
+        assert torch.equal(obs["touch"], obs["critic"][:, critic_touch])
+        touched |= contact.any(dim=1)
+    assert touched.all(), "the scripted grasp should touch the object in every world"
+
+
 def test_object_group_names_the_object_on_every_step_the_policy_group_unchanged():
     """``task.object_obs=true`` adds ``object`` (beyond the paper): shape (1 cylinder, 0 box), length and width
     [m] of TASK.md §7's objects, the same in every world from the reset on."""
