@@ -1,0 +1,8 @@
+- experiment=four_objects_imitation
+- sim=cpu
+- num_envs=32
+- task.grasp_end_inset=0.05
+- task.symmetric_grasp=true
+- task.touch_obs=true
+- agent.obs_groups.actor=[policy,touch]
+- agent.obs_groups.critic=[policy,touch]
