@@ -142,9 +142,9 @@ class HandoverEnv(VecEnv):
         self._log_count = wp.zeros(len(ek.EPISODE_LOG_KEYS), dtype=wp.float32, device=dev)
         self._policy_obs = wp.zeros((n, POLICY_OBS_DIM), dtype=wp.float32, device=dev)
         self._exact_policy_obs = wp.zeros_like(self._policy_obs)  # for exact_policy_observations()
-        critic_dim = fk.CRITIC_FIXED_COLUMNS + len(HAND_JOINTS) + s
+        touch_dim = len(HAND_JOINTS) + s  # the critic group holds the touch group's columns too
+        critic_dim = fk.CRITIC_FIXED_COLUMNS + touch_dim
         self._critic_obs = wp.zeros((n, critic_dim), dtype=wp.float32, device=dev) if cfg.task.critic_obs else None
-        touch_dim = len(HAND_JOINTS) + s
         self._touch_obs = wp.zeros((n, touch_dim), dtype=wp.float32, device=dev) if cfg.task.touch_obs else None
         self._giver_obs = wp.zeros((n, fk.GIVER_OBS_DIM), dtype=wp.float32, device=dev) if cfg.task.giver_obs else None
 
