@@ -1,8 +1,8 @@
 """Three seeds of the four-object imitation with the 17 values (the symmetric frame, the 5 cm inset, three DAgger
 rounds of 32 worlds per object; seed 0 is every PPO run's start since the thirty-second session) on each object's
 1,024 held-out episodes (CPU, deterministic; the thirty-first session's ``compare.py`` tables): how far imitations
-of one set-up differ. Beside them seed 2 with ``curriculum=failure_weighted`` in the DAgger rollouts (the prism and
-the cylinder only).
+of one set-up differ. Beside them seed 2 with ``curriculum=failure_weighted`` in the DAgger rollouts (its short
+objects evaluated in the thirty-seventh session).
 
 ``cd docs/results/2026-12-25b-cpu-imitation-seed2 && python paired.py > paired.md``
 """

@@ -1,0 +1,7 @@
+- experiment=four_objects_imitation
+- sim=cpu
+- num_envs=32
+- task.grasp_end_inset=0.05
+- task.symmetric_grasp=true
+- seed=1
+- curriculum=failure_weighted
