@@ -36,7 +36,7 @@ def outcome_rates(eval_dir: Path) -> tuple[float, float]:
 
 
 def print_seed_spread() -> None:
-    print("## The four seeds: total success, indetermination in brackets; mean (sample std) over the seeds\n")
+    print("## The four seeds: total success, indetermination in brackets; their mean ± the total's sample std\n")
     print("| giver | seed | " + " | ".join(OBJECTS) + " |")
     print("|---|---|" + "---:|" * len(OBJECTS))
     for giver, suffix in (("static", ""), ("moving", "_moving")):
