@@ -16,6 +16,8 @@ RESULTS = Path(__file__).parents[2]
 sys.path.insert(0, str(RESULTS / "2026-12-24f-cpu-policy-update" / "first_update"))
 from paired import comparison_cells, handed_over  # noqa: E402  (the twenty-eighth session's paired.py)
 
+OBJECTS = ("prism", "short_prism", "cylinder", "short_cylinder")
+
 HARD_PITCH, HARD_YAW = -0.36, 0.18
 """[rad] a start is hard with the giver pitched below HARD_PITCH or yawed above HARD_YAW: a third of the box, 60 %
 of the imitation's cylinder failures (``by_start.md``)."""
@@ -82,10 +84,9 @@ def print_study(patterns: dict[str, Path], pairs: list[tuple[str, str]], starts:
     def evaluated(cells: dict) -> dict:
         return {key: path for key, path in cells.items() if (path / "outcomes.csv").exists()}
 
-    objects = ("prism", "short_prism", "cylinder", "short_cylinder")
-    actors = evaluated({(obj, name): Path(str(pattern).format(obj)) for obj in objects
+    actors = evaluated({(obj, name): Path(str(pattern).format(obj)) for obj in OBJECTS
                         for name, pattern in patterns.items()})  # fmt: skip
-    moving = evaluated({(f"{obj} moving", name): Path(f"{pattern}_moving".format(obj)) for obj in objects
+    moving = evaluated({(f"{obj} moving", name): Path(f"{pattern}_moving".format(obj)) for obj in OBJECTS
                         for name, pattern in patterns.items()})  # fmt: skip
     cells = {**actors, **moving}
     conditions = list(dict.fromkeys(obj for obj, _ in cells))  # each object, then each under the moving giver
@@ -94,5 +95,5 @@ def print_study(patterns: dict[str, Path], pairs: list[tuple[str, str]], starts:
     print_paired(paired)
     print()
     print_paired(paired, clean=True)
-    print_by_hardness(actors, {obj: Path(str(starts).format(obj)) for obj in objects})
+    print_by_hardness(actors, {obj: Path(str(starts).format(obj)) for obj in OBJECTS})
     print_endings(cells)

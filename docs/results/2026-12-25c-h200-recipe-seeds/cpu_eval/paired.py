@@ -15,9 +15,7 @@ import numpy as np
 HERE = Path(__file__).parent
 RESULTS = HERE.parents[1]
 sys.path.insert(0, str(RESULTS / "2026-12-24i-h200-bonus-seeds" / "cpu_eval"))
-from compare import print_study, read_rows  # noqa: E402
-
-OBJECTS = ("prism", "short_prism", "cylinder", "short_cylinder")
+from compare import OBJECTS, print_study, read_rows  # noqa: E402
 
 IMITATION = RESULTS / "2026-12-24j-cpu-symmetric-imitation"
 IMITATION_NAME = "the imitation (17 values, seed 0)"
