@@ -33,6 +33,30 @@ def clean_successes(eval_dir: Path) -> dict[tuple[int, int], bool]:
     return {key: row["outcome"] == "success" for key, row in read_rows(eval_dir).items()}
 
 
+def outcome_rates(eval_dir: Path) -> tuple[float, float]:
+    """Total success and indetermination, %."""
+    outcomes = np.array([row["outcome"] for row in read_rows(eval_dir).values()])
+    return 100 * float(np.mean(outcomes != "fail")), 100 * float(np.mean(outcomes == "indetermination"))
+
+
+def print_seed_spread(heading: str, seeds: dict[str, Path]) -> None:
+    """Each of ``seeds`` (name: eval-dir pattern, as ``print_study``'s) static and under the moving giver, with their
+    mean and the total success's sample std: one recipe's spread over its training seeds."""
+    print(f"## {heading}: total success, indetermination in brackets; their mean ± the total's sample std\n")
+    print("| giver | seed | " + " | ".join(OBJECTS) + " |")
+    print("|---|---|" + "---:|" * len(OBJECTS))
+    for giver, suffix in (("static", ""), ("moving", "_moving")):
+        rates = {name: [outcome_rates(Path(f"{pattern}{suffix}".format(obj))) for obj in OBJECTS]
+                 for name, pattern in seeds.items()}  # fmt: skip
+        for name, cells in rates.items():
+            print(f"| {giver} | {name} | " + " | ".join(f"{t:.1f} ({i:.1f})" for t, i in cells) + " |")
+        per_object = np.array(list(rates.values()))  # seed, object, (total, indetermination)
+        mean, std = per_object.mean(axis=0), per_object.std(axis=0, ddof=1)
+        cells = [f"{mean[o, 0]:.1f} ({mean[o, 1]:.1f}) ± {std[o, 0]:.1f}" for o in range(len(OBJECTS))]
+        print(f"| {giver} | mean ± std of the total | " + " | ".join(cells) + " |")
+    print()
+
+
 def print_paired(cells: list[tuple[str, str, str, Path, Path]], clean: bool = False) -> None:
     """Rows (object, earlier's name, later's name, earlier's eval dir, later's), compared on total success or, with
     ``clean``, on clean success."""

@@ -10,12 +10,10 @@ and the imitation all four started from.
 import sys
 from pathlib import Path
 
-import numpy as np
-
 HERE = Path(__file__).parent
 RESULTS = HERE.parents[1]
 sys.path.insert(0, str(RESULTS / "2026-12-24i-h200-bonus-seeds" / "cpu_eval"))
-from compare import OBJECTS, print_study, read_rows  # noqa: E402
+from compare import print_seed_spread, print_study  # noqa: E402
 
 IMITATION = RESULTS / "2026-12-24j-cpu-symmetric-imitation"
 IMITATION_NAME = "the imitation (17 values, seed 0)"
@@ -25,32 +23,10 @@ SEEDS = {  # training seed: (name, eval-dir pattern)
     2: ("seed 2, A, iteration 281", HERE / "ev_a281_{}"),
     3: ("seed 3, B, iteration 281", HERE / "ev_b281_{}"),
 }
+SEED_PATTERNS = {name: pattern for name, pattern in SEEDS.values()}
 
-
-def outcome_rates(eval_dir: Path) -> tuple[float, float]:
-    """Total success and indetermination, %."""
-    outcomes = np.array([row["outcome"] for row in read_rows(eval_dir).values()])
-    return 100 * float(np.mean(outcomes != "fail")), 100 * float(np.mean(outcomes == "indetermination"))
-
-
-def print_seed_spread() -> None:
-    print("## The four seeds: total success, indetermination in brackets; their mean ± the total's sample std\n")
-    print("| giver | seed | " + " | ".join(OBJECTS) + " |")
-    print("|---|---|" + "---:|" * len(OBJECTS))
-    for giver, suffix in (("static", ""), ("moving", "_moving")):
-        rates = {seed: [outcome_rates(Path(str(pattern).format(obj + suffix))) for obj in OBJECTS]
-                 for seed, (_, pattern) in SEEDS.items()}  # fmt: skip
-        for seed, (name, _) in SEEDS.items():
-            print(f"| {giver} | {name} | " + " | ".join(f"{t:.1f} ({i:.1f})" for t, i in rates[seed]) + " |")
-        per_object = np.array(list(rates.values()))  # seed, object, (total, indetermination)
-        mean, std = per_object.mean(axis=0), per_object.std(axis=0, ddof=1)
-        cells = [f"{mean[o, 0]:.1f} ({mean[o, 1]:.1f}) ± {std[o, 0]:.1f}" for o in range(len(OBJECTS))]
-        print(f"| {giver} | mean ± std of the total | " + " | ".join(cells) + " |")
-    print()
-
-
-print_seed_spread()
-PATTERNS = {IMITATION_NAME: IMITATION / "ev_imit_sym_{}", **{name: pattern for name, pattern in SEEDS.values()}}
+print_seed_spread("The four seeds", SEED_PATTERNS)
+PATTERNS = {IMITATION_NAME: IMITATION / "ev_imit_sym_{}", **SEED_PATTERNS}
 A_NAME, B_NAME, SEED0_NAME, SEED1_NAME = (SEEDS[s][0] for s in (2, 3, 0, 1))
 PAIRS = [(SEED0_NAME, A_NAME), (SEED0_NAME, B_NAME), (SEED1_NAME, A_NAME), (SEED1_NAME, B_NAME),
          (IMITATION_NAME, A_NAME), (IMITATION_NAME, B_NAME)]  # fmt: skip
