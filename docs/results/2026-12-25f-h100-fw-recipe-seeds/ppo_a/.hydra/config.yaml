@@ -298,7 +298,7 @@ objects:
 - cylinder
 - short_cylinder
 max_iterations: 261
-time_budget_s: 520
+time_budget_s: 500
 resume: /tmp/runs/ppo_a
 save_interval: 20
 critic_warmup_iterations: 20

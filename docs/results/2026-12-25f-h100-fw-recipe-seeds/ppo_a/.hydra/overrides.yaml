@@ -1,5 +1,5 @@
 - num_envs=8192
-- time_budget_s=520
+- time_budget_s=500
 - save_interval=25
 - git_diff=false
 - resume=docs/results/2026-12-25d-cpu-failure-weighted-imitation/imit_sym_s0_fw/imitation.pt
