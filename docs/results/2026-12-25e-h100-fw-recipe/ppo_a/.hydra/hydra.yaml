@@ -114,7 +114,7 @@ hydra:
     - hydra.mode=RUN
     task:
     - num_envs=8192
-    - time_budget_s=510
+    - time_budget_s=505
     - save_interval=25
     - git_diff=false
     - resume=docs/results/2026-12-25d-cpu-failure-weighted-imitation/imit_sym_s0_fw/imitation.pt
@@ -135,12 +135,13 @@ hydra:
     - task.symmetric_grasp=true
     - reward.success_bonus_needs_clean=true
     - reward.slip_penalty=1000
+    - max_iterations=361
     - seed=0
     - resume=/tmp/runs/ppo_a
   job:
     name: train
     chdir: null
-    override_dirname: agent.algorithm.learning_rate=1e-4,agent.algorithm.learning_rate=1e-5,agent.algorithm.use_clipped_value_loss=false,critic_warmup_iterations=10,critic_warmup_iterations=20,eval.episodes=1024,experiment=four_objects,expert.coef=0,fixed_actor_normalizer=true,git_diff=false,num_envs=2048,num_envs=8192,resume=/tmp/runs/ppo_a,resume=docs/results/2026-12-25d-cpu-failure-weighted-imitation/imit_sym_s0_fw/imitation.pt,reward.slip_penalty=1000,reward.success_bonus=3000,reward.success_bonus_needs_clean=true,save_interval=20,save_interval=25,seed=0,task.success_counts_as_timeout=false,task.symmetric_grasp=true,time_budget_s=510,warm_start_action_std=0.02
+    override_dirname: agent.algorithm.learning_rate=1e-4,agent.algorithm.learning_rate=1e-5,agent.algorithm.use_clipped_value_loss=false,critic_warmup_iterations=10,critic_warmup_iterations=20,eval.episodes=1024,experiment=four_objects,expert.coef=0,fixed_actor_normalizer=true,git_diff=false,max_iterations=361,num_envs=2048,num_envs=8192,resume=/tmp/runs/ppo_a,resume=docs/results/2026-12-25d-cpu-failure-weighted-imitation/imit_sym_s0_fw/imitation.pt,reward.slip_penalty=1000,reward.success_bonus=3000,reward.success_bonus_needs_clean=true,save_interval=20,save_interval=25,seed=0,task.success_counts_as_timeout=false,task.symmetric_grasp=true,time_budget_s=505,warm_start_action_std=0.02
     id: ???
     num: ???
     config_name: train

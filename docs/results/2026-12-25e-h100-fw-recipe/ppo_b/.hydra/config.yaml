@@ -297,8 +297,8 @@ objects:
 - short_prism
 - cylinder
 - short_cylinder
-max_iterations: ${agent.max_iterations}
-time_budget_s: 510
+max_iterations: 361
+time_budget_s: 505
 resume: /tmp/runs/ppo_b
 save_interval: 20
 critic_warmup_iterations: 20

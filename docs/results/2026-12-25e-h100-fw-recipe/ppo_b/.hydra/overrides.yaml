@@ -1,5 +1,5 @@
 - num_envs=8192
-- time_budget_s=510
+- time_budget_s=505
 - save_interval=25
 - git_diff=false
 - resume=docs/results/2026-12-25d-cpu-failure-weighted-imitation/imit_sym_s0_fw/imitation.pt
@@ -20,5 +20,6 @@
 - task.symmetric_grasp=true
 - reward.success_bonus_needs_clean=true
 - reward.slip_penalty=1000
+- max_iterations=361
 - seed=1
 - resume=/tmp/runs/ppo_b
