@@ -81,25 +81,27 @@ def print_evaluations(runs: dict[str, Run], metrics: dict) -> None:
             print(f"| {name} ({runs[name].label}) | {iteration} | {cells} |")
 
 
-def print_groups_at(here: Path, groups: dict[str, dict[str, str]], iteration: int) -> None:
-    """Each group's runs (group: {run dir: label}) at one held-out evaluation, with the group's mean and the total
-    success's sample std: recipes compared at the same iteration over their training seeds."""
-    print(f"## Held-out evaluation at iteration {iteration}: total success, indetermination in brackets; "
-          "each group's mean ± the total's sample std\n")  # fmt: skip
-    print_object_header({"group": "---", "run": "---"})
-    for group, members in groups.items():
-        rates = []  # run, object, (total, indetermination)
-        for name, label in members.items():
-            evals = read_metrics(here / name)["Eval"]
-            i = list(evals["iteration"]).index(iteration)
-            rates.append([(100 * evals[f"{o}/total_success"][i], 100 * evals[f"{o}/indetermination"][i])
-                          for o in OBJECTS])  # fmt: skip
-            print(f"| {group} | {name} ({label}) | " + " | ".join(f"{t:.1f} ({d:.1f})" for t, d in rates[-1]) + " |")
-        per_object = np.array(rates)
-        mean, std = per_object.mean(axis=0), per_object.std(axis=0, ddof=1)
-        cells = [f"{mean[o, 0]:.1f} ({mean[o, 1]:.1f}) ± {std[o, 0]:.1f}" for o in range(len(OBJECTS))]
-        print(f"| {group} | mean ± std of the total | " + " | ".join(cells) + " |")
-    print()
+def print_groups_at(here: Path, groups: dict[str, dict[str, str]], iterations: tuple[int, ...]) -> None:
+    """Each group's runs (group: {run dir: label}) at each of ``iterations``' held-out evaluations, with the group's
+    mean and the total success's sample std: recipes compared at the same iterations over their training seeds."""
+    evals = {name: read_metrics(here / name)["Eval"] for members in groups.values() for name in members}
+    for iteration in iterations:
+        print(f"## Held-out evaluation at iteration {iteration}: total success, indetermination in brackets; "
+              "each group's mean ± the total's sample std\n")  # fmt: skip
+        print_object_header({"group": "---", "run": "---"})
+        for group, members in groups.items():
+            rates = []  # run, object, (total, indetermination)
+            for name, label in members.items():
+                run, i = evals[name], list(evals[name]["iteration"]).index(iteration)
+                rates.append([(100 * run[f"{o}/total_success"][i], 100 * run[f"{o}/indetermination"][i])
+                              for o in OBJECTS])  # fmt: skip
+                cells = " | ".join(f"{t:.1f} ({d:.1f})" for t, d in rates[-1])
+                print(f"| {group} | {name} ({label}) | {cells} |")
+            per_object = np.array(rates)
+            mean, std = per_object.mean(axis=0), per_object.std(axis=0, ddof=1)
+            cells = [f"{mean[o, 0]:.1f} ({mean[o, 1]:.1f}) ± {std[o, 0]:.1f}" for o in range(len(OBJECTS))]
+            print(f"| {group} | mean ± std of the total | " + " | ".join(cells) + " |")
+        print()
 
 
 def print_rollouts(runs: dict[str, Run], metrics: dict) -> None:

@@ -28,8 +28,7 @@ SEED_GROUPS = {
         "../2026-12-25c-h200-recipe-seeds/ppo_b": "seed 3, H200",
     },
 }
-for iteration in (180, 260):
-    print_groups_at(HERE, SEED_GROUPS, iteration)
+print_groups_at(HERE, SEED_GROUPS, iterations=(180, 260))
 
 SPANS = ((20, 60), (100, 140), (140, 185), (220, 261))
 print_summary(HERE, {

@@ -6,13 +6,16 @@ where those episodes start in the giver box, and each actor's failures by ending
 ``cd docs/results/2026-12-25g-cpu-prism-failures && python by_start.py > by_start.md``
 """
 
-import csv
+import sys
 from collections import Counter
 from pathlib import Path
 
 import numpy as np
 
 RESULTS = Path(__file__).parent.parent
+sys.path.insert(0, str(RESULTS / "2026-12-24i-h200-bonus-seeds" / "cpu_eval"))
+from compare import read_rows  # noqa: E402
+
 ACTORS = {  # name: eval-dir pattern
     "uniform, seed 0 (24m's B, it. 292)": RESULTS / "2026-12-24m-h200-slip-penalty/cpu_eval/ev_b292_{}",
     "uniform, seed 1 (25a's B, it. 261)": RESULTS / "2026-12-25a-h100-touch-ppo/cpu_eval/ev_b261_{}",
@@ -28,17 +31,13 @@ START = ("dx", "dy", "dz", "roll", "pitch", "yaw")
 QUINTILES = 5
 
 
-def read_rows(eval_dir: Path) -> dict[tuple[int, int], dict]:
-    with open(eval_dir / "outcomes.csv", newline="") as f:
-        return {(int(r["world"]), int(r["episode"])): r for r in csv.DictReader(f)}
-
-
 def print_object(obj: str) -> None:
     rows = {name: read_rows(Path(str(pattern).format(obj))) for name, pattern in ACTORS.items()}
-    episodes = sorted(next(iter(rows.values())))
+    first = next(iter(rows.values()))
+    episodes = sorted(first)
     assert all(sorted(r) == episodes for r in rows.values()), "the actors' episodes differ"
     failed = np.array([[r[e]["outcome"] == "fail" for e in episodes] for r in rows.values()])  # actor, episode
-    start = np.array([[float(next(iter(rows.values()))[e][c]) for c in START] for e in episodes])
+    start = np.array([[float(first[e][c]) for c in START] for e in episodes])
     failed_by = failed.sum(axis=0)
 
     print(f"## {obj}\n\nEpisodes by how many of the eight actors fail them:\n")

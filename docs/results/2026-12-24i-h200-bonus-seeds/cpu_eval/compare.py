@@ -4,7 +4,8 @@ starts that fail most and the others, and by ending. ``symmetric.py`` here and t
 ``2026-12-24j-cpu-symmetric-imitation/paired.py`` call them; ``print_study`` prints them all for a set of actors (the
 ``paired.py`` of ``2026-12-24l-h100-clean-bonus-ppo/cpu_eval`` and ``2026-12-24m-h200-slip-penalty/cpu_eval``);
 ``print_seed_spread`` lists one recipe's training seeds side by side (``2026-12-25c-h200-recipe-seeds/cpu_eval``,
-``2026-12-25e-h100-fw-recipe/cpu_eval`` and ``2026-12-25f-h100-fw-recipe-seeds/cpu_eval``).
+``2026-12-25e-h100-fw-recipe/cpu_eval`` and ``2026-12-25f-h100-fw-recipe-seeds/cpu_eval``); ``read_rows`` also
+serves ``2026-12-25g-cpu-prism-failures/by_start.py``.
 """
 
 import csv
