@@ -14,6 +14,9 @@
 #                                          evaluated like imit with their task overrides (observation groups, grasp
 #                                          frame); GO_FINAL_EVAL=0 skips that evaluation (say, for runs that evaluate
 #                                          their checkpoints themselves, eval.episodes=N, and go on in a next call)
+#   bash .gpu/go.sh alone RUN CKPT SECONDS ["A"]  one PPO training alone on the card, go.sh's `ppo` settings then
+#                                          the overrides A, into RUN: from CKPT, or resumed from RUN's latest
+#                                          checkpoint when it holds one (a next call goes on); no evaluation
 #   bash .gpu/go.sh two SECONDS ["A" "B"]  two trainings on the prism at once with overrides A and B (say from
 #                                          scratch), into two_a and two_b, each resumed from its run dir when that
 #                                          holds a checkpoint (a next call goes on), then evaluated like imit;
@@ -77,7 +80,13 @@ task_overrides() {  # the training overrides an evaluation needs too: the actor'
   done
 }
 
-case ${1:?paper|resume|one|tables|imit|ppo|two|eval|pack} in
+goes_on() { ls "$runs/$1"/model_*.pt > /dev/null 2>&1 && echo "resume=$runs/$1"; }  # RUN holds a checkpoint
+ppo_settings() {  # ppo_settings CKPT SECONDS: go.sh's PPO settings into ppo_common (a mode's overrides win)
+  ppo_common=(num_envs=8192 time_budget_s="$2" save_interval=25 git_diff=false resume="$1"
+              fixed_actor_normalizer=true critic_warmup_iterations=10 agent.algorithm.learning_rate=1e-4)
+}
+
+case ${1:?paper|resume|one|tables|imit|ppo|alone|two|eval|pack} in
 paper|resume)
   budget=${2:?seconds}; worlds=${3:?worlds}; read -r -a over <<< "${4:-}"
   stamp "$1: nine trainings, $worlds worlds, $budget s ${over[*]}"
@@ -129,21 +138,27 @@ imit)
 ppo)
   start=${2:?checkpoint}; budget=${3:-300}
   read -r -a over_a <<< "${4:-}"; read -r -a over_b <<< "${5:-agent.algorithm.schedule=fixed}"
-  common=(num_envs=8192 time_budget_s="$budget" save_interval=25 git_diff=false resume="$start"
-          fixed_actor_normalizer=true critic_warmup_iterations=10 agent.algorithm.learning_rate=1e-4)
+  ppo_settings "$start" "$budget"
   stamp "ppo from $start budget=$budget A=${over_a[*]} B=${over_b[*]}"
-  python -m handover.train "${common[@]}" "${over_a[@]}" hydra.run.dir="$runs/ppo_a" > "$runs/ppo_a.log" 2>&1 &
-  python -m handover.train "${common[@]}" "${over_b[@]}" hydra.run.dir="$runs/ppo_b" > "$runs/ppo_b.log" 2>&1 &
+  python -m handover.train "${ppo_common[@]}" "${over_a[@]}" hydra.run.dir="$runs/ppo_a" > "$runs/ppo_a.log" 2>&1 &
+  python -m handover.train "${ppo_common[@]}" "${over_b[@]}" hydra.run.dir="$runs/ppo_b" > "$runs/ppo_b.log" 2>&1 &
   wait; stamp "ppo done"
   [ "${GO_FINAL_EVAL:-1}" = 0 ] && exit 0
   mapfile -t task_a < <(task_overrides "${over_a[@]}"); mapfile -t task_b < <(task_overrides "${over_b[@]}")
   evaluate_four ppo_a checkpoint="$runs/ppo_a" "${task_a[@]}"
   evaluate_four ppo_b checkpoint="$runs/ppo_b" "${task_b[@]}"
   ;;
+alone)
+  run=${2:?run}; start=${3:?checkpoint}; budget=${4:-300}; read -r -a over <<< "${5:-}"
+  ppo_settings "$start" "$budget"
+  stamp "alone: $run from $start budget=$budget ${over[*]}"
+  python -m handover.train "${ppo_common[@]}" "${over[@]}" $(goes_on "$run") hydra.run.dir="$runs/$run" \
+    >> "$runs/$run.log" 2>&1
+  stamp "alone $run rc=$?"
+  ;;
 two)
   budget=${2:?seconds}; read -r -a over_a <<< "${3:-}"; read -r -a over_b <<< "${4:-}"
   stamp "two: budget=$budget A=${over_a[*]} B=${over_b[*]}"
-  goes_on() { ls "$runs/$1"/model_*.pt > /dev/null 2>&1 && echo "resume=$runs/$1"; }
   train two_a time_budget_s="$budget" "${over_a[@]}" $(goes_on two_a) &
   train two_b time_budget_s="$budget" "${over_b[@]}" $(goes_on two_b) &
   wait; stamp "two done"
